@@ -1,0 +1,13 @@
+# Portable, allocation-free node code (DESIGN §2). One folder per capability.
+
+# core/: E2E protection (CRC-8, alive counters), codec status and reject counters.
+add_library(fleet_core INTERFACE)
+target_include_directories(fleet_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fleet_core INTERFACE Eigen3::Eigen fleet_hal)
+
+# fleet_firmware: the firmware library every image and host build links. Its compile
+# rules (fleet_firmware_options) are the ones the Cortex-M4F gate enforces.
+add_library(fleet_firmware STATIC
+    core/codec_gate.cpp)
+fleet_firmware_options(fleet_firmware)
+target_link_libraries(fleet_firmware PUBLIC fleet_core fleet_can_codecs)

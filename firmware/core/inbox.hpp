@@ -1,0 +1,64 @@
+#pragma once
+// Receive side of one frame family: decode, E2E sequence check per sender, and the
+// latest accepted value per vehicle index. Stored by index, so what a node computes
+// after SYNC does not depend on the order frames arrived in (DESIGN §6).
+// Fixed capacity (the family's instance count); no allocation.
+#include <cstdint>
+
+#include "core/codec_status.hpp"
+#include "core/e2e.hpp"
+#include "hal/can_frame.hpp"
+
+namespace fleet::core {
+
+template <class Msg>
+class Inbox {
+public:
+    static constexpr std::uint8_t kCapacity = Msg::kInstances;
+
+    explicit Inbox(std::uint8_t max_counter_delta = 1u) {
+        for (auto& rx : sequence_) rx = AliveCounterRx(max_counter_delta);
+    }
+
+    /// True when the frame's ID belongs to this family (cheap pre-dispatch test).
+    static bool owns(const hal::CanFrame& f) {
+        return !f.extended && f.id >= Msg::kBaseId && f.id < Msg::kBaseId + Msg::kInstances;
+    }
+
+    /// Decodes and sequence-checks f; stores it on success. Rejections are counted in
+    /// `rejects` with their reason and never change the stored value. O(fields).
+    CodecStatus offer(const hal::CanFrame& f, RejectCounters& rejects) {
+        Msg m;
+        std::uint8_t instance = 0;
+        CodecStatus st = decode(f, m, instance);  // generated codec, found by ADL
+        if (st == CodecStatus::Ok) {
+            const SequenceStatus seq = sequence_[instance].check(m.alive_counter);
+            if (seq == SequenceStatus::Repeated) st = CodecStatus::Repeated;
+            if (seq == SequenceStatus::Skipped) st = CodecStatus::Skipped;
+        }
+        if (!rejects.accept(st, f.id)) return st;
+        latest_[instance] = m;
+        received_mask_ |= (1ull << instance);
+        ++accepted_[instance];
+        return st;
+    }
+
+    bool has(std::uint8_t instance) const { return instance < kCapacity && ((received_mask_ >> instance) & 1u) != 0u; }
+    /// Latest accepted value; default-constructed until has(instance).
+    const Msg& latest(std::uint8_t instance) const { return latest_[instance < kCapacity ? instance : 0]; }
+    std::uint32_t accepted(std::uint8_t instance) const { return accepted_[instance < kCapacity ? instance : 0]; }
+    std::uint32_t lost_frames(std::uint8_t instance) const {
+        return sequence_[instance < kCapacity ? instance : 0].lost_frames();
+    }
+    /// Bit i set when vehicle i has delivered at least one frame.
+    std::uint64_t received_mask() const { return received_mask_; }
+
+private:
+    static_assert(Msg::kInstances >= 1u && Msg::kInstances <= 64u, "received_mask holds 64 instances");
+    Msg latest_[kCapacity] = {};
+    AliveCounterRx sequence_[kCapacity];
+    std::uint32_t accepted_[kCapacity] = {};
+    std::uint64_t received_mask_ = 0;
+};
+
+}  // namespace fleet::core

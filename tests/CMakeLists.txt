@@ -1,0 +1,24 @@
+# Test support shared by every test binary: CppUTest main + allocation counter.
+add_library(fleet_test_support STATIC
+    support/test_main.cpp
+    support/alloc_counter.cpp)
+target_include_directories(fleet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(fleet_test_support PUBLIC CppUTest::CppUTestExt CppUTest::CppUTest)
+# Route every malloc-family call of the test binaries through the counter.
+target_link_options(fleet_test_support INTERFACE
+    -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free)
+
+# fleet_add_cpputest(<name> LABEL <capability> SOURCES ... [LIBS ...])
+# One CppUTest binary, registered with CTest under the capability label (DESIGN §7).
+function(fleet_add_cpputest name)
+    cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} fleet_test_support)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABEL}")
+endfunction()
+
+add_subdirectory(support)
+add_subdirectory(codec)
+add_subdirectory(hal)
+add_subdirectory(vcan)

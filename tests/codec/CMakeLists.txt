@@ -1,0 +1,18 @@
+fleet_add_cpputest(test_codec LABEL codec
+    SOURCES test_e2e.cpp test_codecs.cpp test_inbox.cpp
+    LIBS fleet_core fleet_can_codecs)
+
+# Independent check: frames the C++ encoder writes decode with canmatrix (Debian's)
+# to the same physical values, and their CRCs match a Python CRC-8.
+add_executable(codec_vectors codec_vectors.cpp)
+target_link_libraries(codec_vectors PRIVATE fleet_can_codecs fleet_candump)
+add_test(NAME codec_canmatrix_agreement
+    COMMAND ${CMAKE_COMMAND} -E env
+        ${FLEET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_with_canmatrix.py
+        --dbc ${FLEET_DBC} --vectors $<TARGET_FILE:codec_vectors> --workdir ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(codec_canmatrix_agreement PROPERTIES LABELS codec)
+
+# The committed DBC must be exactly what the CAN plan generates.
+add_test(NAME dbc_matches_plan
+    COMMAND ${FLEET_PYTHON} ${PROJECT_SOURCE_DIR}/tools/dbc/generate_dbc.py --check ${FLEET_DBC})
+set_tests_properties(dbc_matches_plan PROPERTIES LABELS codec)

@@ -1,0 +1,1 @@
+fleet_add_cpputest(test_alloc_counter LABEL reliability SOURCES test_alloc_counter.cpp)

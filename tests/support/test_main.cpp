@@ -1,0 +1,4 @@
+// Shared CppUTest entry point for every test binary.
+#include "CppUTest/CommandLineTestRunner.h"
+
+int main(int argc, char** argv) { return CommandLineTestRunner::RunAllTests(argc, argv); }

@@ -1,0 +1,211 @@
+"""The fleet's CAN plan (DESIGN §5) as data: every frame family, its signals and rates.
+
+tools/dbc/generate_dbc.py turns this into can_dbc/fleet.dbc, the committed single
+source of truth that the C++ codecs are generated from. Edit here, regenerate, commit both.
+
+Layout rules shared by every frame (AUTOSAR E2E profile-1 style):
+  byte 0      Crc8          CRC-8/SAE-J1850 over the 16-bit Data ID (= CAN ID) and bytes 1..DLC-1
+  byte 1 0..3 AliveCounter  0..15, +1 per transmission of that ID
+  bit 12..    payload, little-endian (Intel) signals packed in declaration order
+"""
+from dataclasses import dataclass, field
+from typing import List, Optional
+
+FLEET_UAVS = 20
+FLEET_UGVS = 20
+FAMILY_STRIDE = 0x20  # IDs reserved per per-vehicle family: room for 32 vehicles
+
+# Resolutions fixed by DESIGN §5: positions <= 2 mm, velocities <= 1 mm/s.
+POS_FACTOR = 0.002
+POS_OFFSET = -15.5   # 16 bits x 2 mm = 131.07 m: Q = [0, 100] m plus 15.5 m either side
+POS_MIN, POS_MAX = -15.5, 115.5
+VEL_FACTOR = 0.001
+VEL_MIN, VEL_MAX = -20.0, 20.0
+
+
+@dataclass
+class Signal:
+    name: str
+    length: int
+    factor: float = 1.0
+    offset: float = 0.0
+    minimum: float = 0.0
+    maximum: Optional[float] = None   # None: the raw range's top
+    signed: bool = False
+    unit: str = ""
+    comment: str = ""
+    start: int = -1                   # assigned by pack()
+
+
+@dataclass
+class Family:
+    name: str             # message name, or stem of NAME_00..NAME_nn for per-vehicle families
+    base_id: int
+    instances: int        # 1 = single message; >1 = one ID per vehicle (base_id + index)
+    sender: str           # node name; "{i}" is replaced by the two-digit index
+    cycle_ms: int         # GenMsgCycleTime: period, or minimum inter-arrival for event frames
+    send_type: str        # "Cyclic" or "Event"
+    comment: str
+    signals: List[Signal] = field(default_factory=list)
+    receivers: str = "Vector__XXX"
+
+    def pack(self):
+        bit = 12
+        for s in self.signals:
+            s.start = bit
+            bit += s.length
+        if bit > 64:
+            raise ValueError(f"{self.name}: {bit} bits do not fit 8 bytes")
+        self.dlc = (bit + 7) // 8
+        return self
+
+
+def position(name, what):
+    return Signal(name, 16, POS_FACTOR, POS_OFFSET, POS_MIN, POS_MAX, unit="m", comment=what)
+
+
+def velocity(name, what):
+    return Signal(name, 16, VEL_FACTOR, 0.0, VEL_MIN, VEL_MAX, signed=True, unit="m/s", comment=what)
+
+
+def tick_echo():
+    return Signal("TickEcho", 8, comment="low 8 bits of the SYNC tick this frame belongs to")
+
+
+def uav(i):
+    return f"UAV_{i:02d}"
+
+
+def families():
+    f = []
+    add = f.append
+    add(Family("SIM_Sync", 0x010, 1, "SIM", 100, "Cyclic",
+               "Time master tick (DESIGN §6): nodes compute their step after SYNC", [
+                   Signal("Tick", 32, maximum=4294967295, comment="tick number since mission start"),
+                   Signal("TickPeriod", 10, minimum=1, maximum=1000, unit="ms", comment="simulated time per tick"),
+                   Signal("Phase", 2, maximum=2, comment="0 coverage [0,t_c), 1 planning [t_c,t_f], 2 ended"),
+               ]))
+    add(Family("UAV_Setpoint", 0x080, FLEET_UAVS, "UAV_{i}", 100, "Cyclic",
+               "UAV velocity command, eq. (9) saturated (node -> sim)", [
+                   velocity("VelX", "commanded ground velocity x"),
+                   velocity("VelY", "commanded ground velocity y"),
+                   tick_echo(),
+               ]))
+    add(Family("UGV_Setpoint", 0x0A0, FLEET_UGVS, "UGV_{i}", 100, "Cyclic",
+               "UGV velocity command, QP (21)-(22) solution (node -> sim)", [
+                   velocity("VelX", "commanded velocity x"),
+                   velocity("VelY", "commanded velocity y"),
+                   tick_echo(),
+               ]))
+    add(Family("UAV_State", 0x100, FLEET_UAVS, "SIM", 100, "Cyclic",
+               "UAV ground-projected position x^a (sim -> all)", [
+                   position("PosX", "ground position x"),
+                   position("PosY", "ground position y"),
+                   tick_echo(),
+               ]))
+    add(Family("UGV_State", 0x120, FLEET_UGVS, "SIM", 100, "Cyclic",
+               "UGV position x^b (sim -> all)", [
+                   position("PosX", "position x"),
+                   position("PosY", "position y"),
+                   tick_echo(),
+               ]))
+    signal_fields = lambda: [
+        Signal("SignalIndex", 4, maximum=15, comment="signal number in the scenario"),
+        position("PosX", "signal centre x^s"),
+        position("PosY", "signal centre y^s"),
+        Signal("Sigma", 12, 0.01, 0.0, 0.01, 40.95, unit="m", comment="signal standard deviation sigma (eq. 4)"),
+    ]
+    obstacle_fields = lambda: [
+        Signal("ObstacleIndex", 4, maximum=15, comment="obstacle number in the scenario"),
+        position("PosX", "obstacle centre x^o at the time of the frame"),
+        position("PosY", "obstacle centre y^o at the time of the frame"),
+        Signal("Radius", 12, 0.01, 0.0, 0.0, 40.95, unit="m", comment="obstacle radius r_o"),
+    ]
+    motion_fields = lambda: [
+        Signal("ObstacleIndex", 4, maximum=15, comment="obstacle number in the scenario"),
+        velocity("VelX", "obstacle velocity x (0 for static obstacles)"),
+        velocity("VelY", "obstacle velocity y"),
+    ]
+    add(Family("SIM_SignalSense", 0x140, FLEET_UAVS, "SIM", 100, "Event",
+               "a signal inside UAV i's sensing disk r_s (sim -> UAV i)", signal_fields()))
+    add(Family("SIM_ObstacleSense", 0x160, FLEET_UAVS, "SIM", 100, "Event",
+               "an obstacle inside UAV i's sensing disk r_s (sim -> UAV i)", obstacle_fields()))
+    add(Family("SIM_ObstacleMotion", 0x180, FLEET_UAVS, "SIM", 100, "Event",
+               "velocity of the obstacle last sensed by UAV i (sim -> UAV i)", motion_fields()))
+    add(Family("UAV_Centroid", 0x1A0, FLEET_UAVS, "UAV_{i}", 100, "Cyclic",
+               "centroid c_V and mass M_V of UAV i's cell, eq. (8) (for phi2)", [
+                   position("CentroidX", "centroid c_V x"),
+                   position("CentroidY", "centroid c_V y"),
+                   Signal("Mass", 12, 1e-4, 0.0, 0.0, 0.4095, comment="cell mass M_V, eq. (8a)"),
+                   tick_echo(),
+               ]))
+    add(Family("UAV_SignalDet", 0x1C0, FLEET_UAVS, "UAV_{i}", 100, "Event",
+               "a signal UAV i detected, shared with the fleet", signal_fields()))
+    add(Family("UAV_ObstacleDet", 0x1E0, FLEET_UAVS, "UAV_{i}", 100, "Event",
+               "an obstacle UAV i detected; re-sent at t_c as the handoff obstacle list", obstacle_fields()))
+    add(Family("UAV_ObstacleMotion", 0x200, FLEET_UAVS, "UAV_{i}", 100, "Event",
+               "velocity of the obstacle in UAV i's last UAV_ObstacleDet", motion_fields()))
+    add(Family("UAV_Handoff", 0x220, FLEET_UAVS, "UAV_{i}", 100, "Event",
+               "at t_c: UAV i's target x* (its final ground position) for its UGV", [
+                   position("TargetX", "target x*"),
+                   position("TargetY", "target y*"),
+                   Signal("UgvIndex", 5, maximum=31, comment="UGV assigned to this target (paper: UGV i)"),
+                   Signal("ObstacleCount", 5, maximum=16, comment="obstacles in the list that follows"),
+               ]))
+    add(Family("MON_Advice", 0x300, 1, "MONITOR", 100, "Event",
+               "monitored mode: raise the obstacle margin of one UGV (Table 2 adjustment)", [
+                   Signal("UgvIndex", 5, maximum=31, comment="UGV the advice is for"),
+                   Signal("MarginAdd", 8, 0.01, 0.0, 0.0, 2.55, unit="m", comment="added to r_o in the UGV's CBF"),
+                   Signal("GammaScale", 8, 1.0 / 255.0, 0.0, 0.0, 1.0, comment="multiplies the class-K gain"),
+                   Signal("Level", 2, maximum=3, comment="0 clear, 1 warning, 2 critical"),
+               ]))
+    add(Family("MON_Robustness", 0x310, 1, "MONITOR", 100, "Cyclic",
+               "online robustness interval of one formula (per agent or aggregate)", [
+                   Signal("Formula", 4, maximum=15, comment="formula number (specs/)"),
+                   Signal("Agent", 6, maximum=63, comment="agent index; 63 = aggregate over agents"),
+                   Signal("RobLower", 20, 0.001, 0.0, -500.0, 500.0, signed=True, unit="m",
+                          comment="lower bound of the robustness; -500 = unbounded"),
+                   Signal("RobUpper", 20, 0.001, 0.0, -500.0, 500.0, signed=True, unit="m",
+                          comment="upper bound of the robustness; 500 = unbounded"),
+                   Signal("Verdict", 2, maximum=3, comment="0 open, 1 satisfied, 2 violated, 3 unknown"),
+               ]))
+    add(Family("MON_Verdict", 0x320, 1, "MONITOR", 1000, "Event",
+               "final report line: robustness of one formula and what decided it", [
+                   Signal("Formula", 4, maximum=15, comment="formula number (specs/)"),
+                   Signal("Agent", 6, maximum=63, comment="agent that decided it; 63 = none"),
+                   Signal("Robustness", 20, 0.001, 0.0, -500.0, 500.0, signed=True, unit="m",
+                          comment="final robustness"),
+                   Signal("DecidedAt", 16, 0.01, 0.0, 0.0, 655.35, unit="s", comment="time the verdict was decided"),
+                   Signal("Verdict", 2, maximum=3, comment="0 open, 1 satisfied, 2 violated, 3 unknown"),
+               ]))
+    status_fields = lambda: [
+        Signal("StepTime", 16, maximum=65535, unit="us", comment="last step's CPU time"),
+        Signal("StepTimeMax", 16, maximum=65535, unit="us", comment="worst step's CPU time"),
+        Signal("Overruns", 8, maximum=255, comment="steps past their deadline (saturating)"),
+        Signal("RxRejected", 8, maximum=255, comment="frames rejected by E2E/range checks (saturating)"),
+    ]
+    add(Family("UAV_Status", 0x400, FLEET_UAVS, "UAV_{i}", 1000, "Cyclic",
+               "UAV node health and step timing (DESIGN §6)", status_fields()))
+    add(Family("UGV_Status", 0x420, FLEET_UGVS, "UGV_{i}", 100, "Cyclic",
+               "UGV planner status: QP outcome and step timing", [
+                   Signal("Slack", 12, 0.001, 0.0, 0.0, 4.095, comment="QP slack delta (eq. 21-22)"),
+                   Signal("ActiveRows", 5, maximum=31, comment="active constraints at the QP solution"),
+                   Signal("QpIterations", 6, maximum=63, comment="active-set iterations"),
+                   Signal("QpStatus", 2, maximum=3, comment="0 optimal, 1 infeasible, 2 iteration limit, 3 not run"),
+                   Signal("Flags", 3, maximum=7, comment="bit0 target reached, bit1 stopped at boundary, bit2 advised"),
+                   Signal("StepTime", 16, maximum=65535, unit="us", comment="last step's CPU time"),
+               ]))
+    add(Family("MON_Status", 0x440, 1, "MONITOR", 1000, "Cyclic",
+               "monitor node health and tick timing", status_fields()))
+    add(Family("SIM_Status", 0x441, 1, "SIM", 1000, "Cyclic",
+               "simulator health: frames missed by the lockstep wait", [
+                   Signal("MissingFrames", 16, maximum=65535, comment="expected node frames not received"),
+                   Signal("DeadNodes", 6, maximum=63, comment="nodes declared lost"),
+                   Signal("StepTime", 16, maximum=65535, unit="us", comment="last tick's CPU time"),
+               ]))
+    return [x.pack() for x in f]
+
+
+def nodes():
+    return (["SIM", "MONITOR"] + [uav(i) for i in range(FLEET_UAVS)]
+            + [f"UGV_{i:02d}" for i in range(FLEET_UGVS)])
