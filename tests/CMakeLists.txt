@@ -1,5 +1,7 @@
 # Test support shared by every test binary: CppUTest main + allocation counter.
-add_library(fleet_test_support STATIC
+# An OBJECT library (linked directly into each test), so the counter's __wrap_malloc & co. are linked into every test
+# binary whether or not the test itself calls the counter.
+add_library(fleet_test_support OBJECT
     support/test_main.cpp
     support/alloc_counter.cpp)
 target_include_directories(fleet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

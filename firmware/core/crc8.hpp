@@ -14,11 +14,11 @@ struct Crc8Table {
 constexpr Crc8Table make_crc8_table() {
     Crc8Table t{};
     for (unsigned i = 0; i < 256u; ++i) {
-        std::uint8_t crc = static_cast<std::uint8_t>(i);
+        unsigned crc = i;
         for (int bit = 0; bit < 8; ++bit) {
-            crc = static_cast<std::uint8_t>((crc & 0x80u) ? ((crc << 1) ^ 0x1Du) : (crc << 1));
+            crc = ((crc & 0x80u) != 0u) ? (((crc << 1u) ^ 0x1Du) & 0xFFu) : ((crc << 1u) & 0xFFu);
         }
-        t.entry[i] = crc;
+        t.entry[i] = static_cast<std::uint8_t>(crc);
     }
     return t;
 }

@@ -211,7 +211,7 @@ TEST(Codecs, RawValueBeyondDbcMaximumWithValidCrcIsOutOfRange) {
             for (int i = 0; i < frame.dlc; ++i) bits |= static_cast<std::uint64_t>(frame.data[i]) << (8 * i);
             const std::uint64_t mask = ((1ull << s.length) - 1ull) << s.start;
             bits = (bits & ~mask) | ((static_cast<std::uint64_t>(s.raw_max + 1) << s.start) & mask);
-            for (int i = 0; i < frame.dlc; ++i) frame.data[i] = static_cast<std::uint8_t>(bits >> (8 * i));
+            for (int i = 0; i < frame.dlc && i < 8; ++i) frame.data[i] = static_cast<std::uint8_t>(bits >> (8 * i));
             frame.data[0] = fleet::core::e2e_crc(frame.id, frame.data, frame.dlc);
             std::uint8_t alive = 0, inst = 0;
             CHECK(CodecStatus::OutOfRange == f.decode_values(frame, out, alive, inst));

@@ -10,6 +10,9 @@ import re
 import sys
 from pathlib import Path
 
+import logging
+
+logging.getLogger("canmatrix").setLevel(logging.ERROR)  # silences its optional-format notices
 import canmatrix
 import canmatrix.formats
 

@@ -16,6 +16,9 @@ import re
 import sys
 from pathlib import Path
 
+import logging
+
+logging.getLogger("canmatrix").setLevel(logging.ERROR)  # silences its optional-format notices
 import canmatrix.formats
 
 E2E = ("Crc8", "AliveCounter")

@@ -1,0 +1,265 @@
+#include "hal/linux/socketcan_port.hpp"
+
+#include <fcntl.h>
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+
+#include "hal/linux/socketcan_filter.hpp"
+
+namespace hal::lnx {
+
+namespace {
+
+// strerror_r comes in a GNU (returns char*) and an XSI (returns int) flavour;
+// overloads pick the right one. strerror() itself is not thread-safe.
+[[maybe_unused]] const char* pick_error_text(const char* gnu_result, const char*) { return gnu_result; }
+[[maybe_unused]] const char* pick_error_text(int xsi_result, const char* buffer) {
+    return xsi_result == 0 ? buffer : "unknown error";
+}
+
+}  // namespace
+
+SocketCanPort::SocketCanPort(const char* interface_name, const hal::Clock& clock) : clock_(clock) {
+    if (interface_name == nullptr) return;  // empty name, refused by open()
+    const std::size_t len = strnlen(interface_name, IFNAMSIZ);
+    name_too_long_ = len >= IFNAMSIZ;  // IFNAMSIZ includes the terminating NUL
+    const std::size_t keep = name_too_long_ ? IFNAMSIZ - 1 : len;
+    std::memcpy(name_, interface_name, keep);
+    name_[keep] = '\0';
+}
+
+SocketCanPort::~SocketCanPort() { close(); }
+
+bool SocketCanPort::fail_errno(const char* what, int err) {
+    char text[96] = {};
+    const char* reason = pick_error_text(strerror_r(err, text, sizeof text), text);
+    std::snprintf(error_, sizeof error_, "%s: %s", what, reason);
+    return false;
+}
+
+CanStatus SocketCanPort::io_error(const char* what, int err) {
+    ++counters_.io_errors;
+    char where[64] = {};
+    std::snprintf(where, sizeof where, "%s on %s", what, name_);
+    fail_errno(where, err);
+    return CanStatus::IoError;
+}
+
+CanStatus SocketCanPort::not_open(const char* what) {
+    ++counters_.io_errors;
+    std::snprintf(error_, sizeof error_, "%s on %s: port not open", what, name_);
+    return CanStatus::IoError;
+}
+
+bool SocketCanPort::open() {
+    if (fd_ >= 0) return true;
+    if (name_too_long_) {
+        std::snprintf(error_, sizeof error_, "interface name '%s...' is longer than %d characters (IFNAMSIZ)",
+                      name_, IFNAMSIZ - 1);
+        return false;
+    }
+    if (name_[0] == '\0') {
+        std::snprintf(error_, sizeof error_, "interface name is empty");
+        return false;
+    }
+    // Resolve the name first: it works without CAN in the kernel, so a typo is
+    // reported as such everywhere.
+    const unsigned int ifindex = if_nametoindex(name_);
+    if (ifindex == 0) {
+        char what[48] = {};
+        std::snprintf(what, sizeof what, "interface %s", name_);
+        return fail_errno(what, errno);
+    }
+    const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+    if (fd < 0) return fail_errno("socket(PF_CAN)", errno);
+
+    // Error frames are counted, never returned (see receive()).
+    const can_err_mask_t err_mask = CAN_ERR_MASK;
+    const int one = 1;
+    char what[64] = {};
+    bool ok = true;
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
+        std::snprintf(what, sizeof what, "setsockopt(CAN_RAW_ERR_FILTER) on %s", name_);
+        ok = fail_errno(what, errno);
+    } else if (setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) != 0) {
+        std::snprintf(what, sizeof what, "setsockopt(SO_RXQ_OVFL) on %s", name_);
+        ok = fail_errno(what, errno);
+    }
+    if (!ok) {
+        ::close(fd);
+        return false;
+    }
+    fd_ = fd;
+    // Filters go in before bind() so no unfiltered frame is ever queued.
+    if (!install_filters()) {
+        close();
+        return false;
+    }
+    sockaddr_can addr{};
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = static_cast<int>(ifindex);
+    if (bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+        const int err = errno;
+        std::snprintf(what, sizeof what, "bind(%s)", name_);
+        close();
+        return fail_errno(what, err);
+    }
+    kernel_drops_seen_ = 0;
+    error_[0] = '\0';
+    return true;
+}
+
+void SocketCanPort::close() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+}
+
+bool SocketCanPort::install_filters() {
+    can_filter kernel[kMaxFilters] = {};
+    std::size_t n = filter_count_;
+    for (std::size_t i = 0; i < n; ++i) kernel[i] = to_kernel_filter(filters_[i]);
+    if (n == 0) n = 1;  // an empty CAN_RAW_FILTER would accept nothing; {0, 0} accepts all
+    const auto len = static_cast<socklen_t>(n * sizeof(can_filter));
+    if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, kernel, len) != 0) {
+        char what[64] = {};
+        std::snprintf(what, sizeof what, "setsockopt(CAN_RAW_FILTER) on %s", name_);
+        return fail_errno(what, errno);
+    }
+    return true;
+}
+
+CanStatus SocketCanPort::set_filters(const CanFilter* filters, std::size_t count) {
+    if (count > kMaxFilters) return CanStatus::TooMany;
+    if (count > 0 && filters == nullptr) return CanStatus::Invalid;
+    for (std::size_t i = 0; i < count; ++i) {
+        if (((filters[i].id | filters[i].mask) & ~kCanExtIdMask) != 0) return CanStatus::Invalid;
+    }
+    for (std::size_t i = 0; i < count; ++i) filters_[i] = filters[i];
+    filter_count_ = count;
+    if (fd_ < 0) return CanStatus::Ok;  // installed by open()
+    if (!install_filters()) {
+        ++counters_.io_errors;
+        return CanStatus::IoError;
+    }
+    return CanStatus::Ok;
+}
+
+CanStatus SocketCanPort::send(const CanFrame& frame) {
+    if (!frame_is_valid(frame)) {
+        ++counters_.tx_invalid;
+        return CanStatus::Invalid;
+    }
+    if (fd_ < 0) return not_open("send");
+    can_frame k{};
+    k.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0u);
+    k.len = frame.dlc;
+    std::memcpy(k.data, frame.data, frame.dlc);
+    for (;;) {
+        const ssize_t n = ::write(fd_, &k, sizeof k);
+        if (n == static_cast<ssize_t>(sizeof k)) {
+            ++counters_.tx_frames;
+            return CanStatus::Ok;
+        }
+        if (n >= 0) return io_error("short write", EIO);
+        const int err = errno;
+        if (err == EINTR) continue;
+        // Full queue: drop now rather than stall the control step.
+        if (err == EAGAIN || err == EWOULDBLOCK || err == ENOBUFS) {
+            ++counters_.tx_dropped_full;
+            return CanStatus::TxFull;
+        }
+        return io_error("write", err);
+    }
+}
+
+CanStatus SocketCanPort::receive(CanFrame& out) {
+    if (fd_ < 0) return not_open("receive");
+    for (;;) {
+        can_frame k{};
+        iovec iov{&k, sizeof k};
+        alignas(cmsghdr) unsigned char control[CMSG_SPACE(sizeof(std::uint32_t))] = {};
+        msghdr msg{};
+        msg.msg_iov = &iov;
+        msg.msg_iovlen = 1;
+        msg.msg_control = control;
+        msg.msg_controllen = sizeof control;
+
+        const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
+        if (n < 0) {
+            const int err = errno;
+            if (err == EINTR) continue;
+            if (err == EAGAIN || err == EWOULDBLOCK) return CanStatus::Empty;
+            return io_error("recvmsg", err);
+        }
+        // The kernel reports its cumulative drop count for this socket with
+        // every frame; only the increase since the last frame is new.
+        for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+            if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL &&
+                c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
+                std::uint32_t drops = 0;
+                std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
+                counters_.rx_overruns += drops - kernel_drops_seen_;  // wraps correctly
+                kernel_drops_seen_ = drops;
+            }
+        }
+        if (n != static_cast<ssize_t>(sizeof k) || (msg.msg_flags & MSG_TRUNC) != 0) {
+            ++counters_.rx_invalid;
+            continue;
+        }
+        if ((k.can_id & CAN_ERR_FLAG) != 0) {
+            ++counters_.rx_error_frames;
+            continue;
+        }
+        if ((k.can_id & CAN_RTR_FLAG) != 0 || k.len > kCanMaxDlc) {
+            ++counters_.rx_invalid;
+            continue;
+        }
+        out = CanFrame{};
+        out.extended = (k.can_id & CAN_EFF_FLAG) != 0;
+        out.id = k.can_id & (out.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+        out.dlc = k.len;
+        std::memcpy(out.data, k.data, k.len);
+        ++counters_.rx_frames;
+        return CanStatus::Ok;
+    }
+}
+
+CanStatus SocketCanPort::receive_until(CanFrame& out, TimeNs deadline_ns) {
+    for (;;) {
+        const CanStatus status = receive(out);
+        if (status != CanStatus::Empty) return status;
+        const TimeNs now = clock_.now_ns();
+        if (now >= deadline_ns) return CanStatus::Timeout;
+        const TimeNs left = deadline_ns - now;
+        timespec timeout{};
+        timeout.tv_sec = static_cast<time_t>(left / kNsPerS);
+        timeout.tv_nsec = static_cast<long>(left % kNsPerS);
+        pollfd p{fd_, POLLIN, 0};
+        const int rc = ::ppoll(&p, 1, &timeout, nullptr);
+        if (rc < 0) {
+            const int err = errno;
+            if (err == EINTR) continue;
+            return io_error("ppoll", err);
+        }
+        if (rc > 0 && (p.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0) {
+            // e.g. the interface went down: report it instead of spinning.
+            const CanStatus again = receive(out);
+            if (again != CanStatus::Empty) return again;
+            int err = 0;
+            socklen_t len = sizeof err;
+            getsockopt(fd_, SOL_SOCKET, SO_ERROR, &err, &len);
+            return io_error("ppoll", err != 0 ? err : EIO);
+        }
+    }
+}
+
+}  // namespace hal::lnx
