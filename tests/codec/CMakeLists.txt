@@ -1,5 +1,5 @@
 fleet_add_cpputest(test_codec LABEL codec
-    SOURCES test_e2e.cpp test_codecs.cpp test_inbox.cpp
+    SOURCES test_e2e.cpp test_codecs.cpp test_codec_garbage.cpp test_inbox.cpp
     LIBS fleet_core fleet_can_codecs)
 
 # Independent check: frames the C++ encoder writes decode with canmatrix (Debian's)

@@ -131,7 +131,7 @@ TEST(LoopbackDelivery, StandardAndExtendedFiltersDoNotAlias) {
     LoopbackBus bus(clock);
     LoopbackPort tx(bus), std_only(bus), ext_only(bus);
     const CanFilter std_filter[] = {{0x123, 0x7FF}};
-    const CanFilter ext_filter[] = {{0x123, hal::kCanExtIdMask}};
+    const CanFilter ext_filter[] = {{0x123, hal::kCanExtIdMask, true}};
     std_only.set_filters(std_filter, 1);
     ext_only.set_filters(ext_filter, 1);
     tx.send(make_frame(0x123, 1, 0, false));

@@ -37,7 +37,7 @@ TEST(SocketCanFilter, PartialStandardMaskSelectsARange) {
 }
 
 TEST(SocketCanFilter, ExtendedFilterMatchesOnlyExtendedFrames) {
-    const can_filter k = to_kernel_filter(CanFilter{0x123, hal::kCanExtIdMask});
+    const can_filter k = to_kernel_filter(CanFilter{0x123, hal::kCanExtIdMask, true});
     CHECK_EQUAL(0x123u | CAN_EFF_FLAG, k.can_id);
     CHECK(kernel_passes(k, 0x123 | CAN_EFF_FLAG));
     CHECK_FALSE(kernel_passes(k, 0x123));

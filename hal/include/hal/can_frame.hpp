@@ -15,14 +15,23 @@ struct CanFrame {
     std::uint8_t data[kCanMaxDlc] = {};
 };
 
-/// Acceptance filter: a frame passes when (frame.id & mask) == (id & mask).
+/// Acceptance filter: a frame passes when it has the filter's format (11- or 29-bit)
+/// and (frame.id & mask) == (id & mask). mask 0 accepts every frame of either format.
 struct CanFilter {
     std::uint32_t id = 0;
-    std::uint32_t mask = 0;  ///< 0 accepts everything
+    std::uint32_t mask = 0;
+    bool extended = false;  ///< matches 29-bit frames only (11-bit only when false)
 };
 
 inline bool filter_accepts(const CanFilter& f, const CanFrame& frame) {
-    return (frame.id & f.mask) == (f.id & f.mask);
+    if (f.mask == 0) return true;
+    return f.extended == frame.extended && (frame.id & f.mask) == (f.id & f.mask);
+}
+
+/// True when id and mask fit the filter's format.
+inline bool filter_is_valid(const CanFilter& f) {
+    const std::uint32_t limit = f.extended ? kCanExtIdMask : kCanStdIdMask;
+    return ((f.id | f.mask) & ~limit) == 0u;
 }
 
 /// True when the frame is well formed: DLC <= 8, identifier fits its format.

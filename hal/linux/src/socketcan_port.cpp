@@ -141,7 +141,7 @@ CanStatus SocketCanPort::set_filters(const CanFilter* filters, std::size_t count
     if (count > kMaxFilters) return CanStatus::TooMany;
     if (count > 0 && filters == nullptr) return CanStatus::Invalid;
     for (std::size_t i = 0; i < count; ++i) {
-        if (((filters[i].id | filters[i].mask) & ~kCanExtIdMask) != 0) return CanStatus::Invalid;
+        if (!filter_is_valid(filters[i])) return CanStatus::Invalid;
     }
     for (std::size_t i = 0; i < count; ++i) filters_[i] = filters[i];
     filter_count_ = count;

@@ -4,19 +4,6 @@
 
 namespace hal::loopback {
 
-namespace {
-
-// Same classification as the SocketCAN filter translation, so a filter set
-// selects the same frames on both transports. hal::CanFilter has no format
-// bit: a filter that needs more than 11 bits is taken as an extended filter.
-bool filter_matches(const CanFilter& f, const CanFrame& frame) {
-    if (f.mask == 0) return true;
-    const bool extended_filter = ((f.id | f.mask) & ~kCanStdIdMask) != 0;
-    return extended_filter == frame.extended && filter_accepts(f, frame);
-}
-
-}  // namespace
-
 LoopbackPort::LoopbackPort(LoopbackBus& bus) : rx_(bus.config().rx_fifo_capacity) {
     if (bus.attach(*this, slot_)) bus_ = &bus;
 }
@@ -61,7 +48,7 @@ CanStatus LoopbackPort::set_filters(const CanFilter* filters, std::size_t count)
     if (count > kMaxFilters) return CanStatus::TooMany;
     if (count > 0 && filters == nullptr) return CanStatus::Invalid;
     for (std::size_t i = 0; i < count; ++i) {
-        if (((filters[i].id | filters[i].mask) & ~kCanExtIdMask) != 0) return CanStatus::Invalid;
+        if (!filter_is_valid(filters[i])) return CanStatus::Invalid;
     }
     for (std::size_t i = 0; i < count; ++i) filters_[i] = filters[i];
     filter_count_ = count;
@@ -71,7 +58,7 @@ CanStatus LoopbackPort::set_filters(const CanFilter* filters, std::size_t count)
 bool LoopbackPort::accepts(const CanFrame& frame) const {
     if (filter_count_ == 0) return true;
     for (std::size_t i = 0; i < filter_count_; ++i) {
-        if (filter_matches(filters_[i], frame)) return true;
+        if (filter_accepts(filters_[i], frame)) return true;
     }
     return false;
 }
