@@ -10,7 +10,7 @@ mkdir -p "$work"
 rm -f "$work/ready" "$work/sent.json" "$work/bus.log"
 
 echo "run_exchange: bus $(ip -details -oneline link show "$iface" | grep -o 'vcan' | head -1 || echo '?') interface $iface on kernel $(uname -r)"
-candump -L -r 4194304 "$iface" > "$work/bus.log" &
+candump -L -r 33554432 "$iface" > "$work/bus.log" &
 dump=$!
 sleep 0.3  # candump must be bound before the first frame
 "$peer" receive "$iface" "$frames" "$work/ready" &

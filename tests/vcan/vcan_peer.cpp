@@ -89,6 +89,8 @@ int run_receiver(const char* iface, long count, const char* ready_path) {
         {fleet::can::UavState::kBaseId, 0x7E0},
         {fleet::can::UgvSetpoint::kBaseId, 0x7E0},
     };
+    // Room for the whole exchange, so a receiver descheduled by a loaded host loses nothing.
+    port.set_receive_buffer_bytes(32u << 20);
     if (port.set_filters(filters, 3) != hal::CanStatus::Ok || !open_port(port)) return 2;
     std::FILE* ready = std::fopen(ready_path, "w");
     if (ready == nullptr) return 2;

@@ -94,6 +94,15 @@ bool SocketCanPort::open() {
         std::snprintf(what, sizeof what, "setsockopt(SO_RXQ_OVFL) on %s", name_);
         ok = fail_errno(what, errno);
     }
+    if (ok && rx_buffer_bytes_ > 0) {
+        // FORCE lifts net.core.rmem_max when privileged; otherwise the capped request stands.
+        const int bytes = static_cast<int>(rx_buffer_bytes_);
+        if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &bytes, sizeof bytes) != 0 &&
+            setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes) != 0) {
+            std::snprintf(what, sizeof what, "setsockopt(SO_RCVBUF) on %s", name_);
+            ok = fail_errno(what, errno);
+        }
+    }
     if (!ok) {
         ::close(fd);
         return false;

@@ -34,6 +34,9 @@ public:
     /// enabled. False on any failure, with the reason in last_error(); the port
     /// then stays closed and every call returns IoError. True if already open.
     bool open();
+    /// Kernel receive buffer to request at open() (0 = the system default). A node that
+    /// may be descheduled for a while sizes it to hold the frames of that while.
+    void set_receive_buffer_bytes(std::size_t bytes) { rx_buffer_bytes_ = bytes; }
     /// Closes the socket (idempotent).
     void close();
     bool is_open() const { return fd_ >= 0; }
@@ -75,6 +78,7 @@ private:
     int fd_ = -1;
     CanFilter filters_[kMaxFilters] = {};
     std::size_t filter_count_ = 0;
+    std::size_t rx_buffer_bytes_ = 0;
     std::uint32_t kernel_drops_seen_ = 0;  ///< last SO_RXQ_OVFL value, for the delta
     CanErrorCounters counters_;
     char error_[kErrorTextSize] = {};
