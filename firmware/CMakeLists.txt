@@ -8,6 +8,12 @@ target_link_libraries(fleet_core INTERFACE Eigen3::Eigen fleet_hal)
 # fleet_firmware: the firmware library every image and host build links. Its compile
 # rules (fleet_firmware_options) are the ones the Cortex-M4F gate enforces.
 add_library(fleet_firmware STATIC
-    core/codec_gate.cpp)
+    core/codec_gate.cpp
+    coverage/coverage_params.cpp
+    coverage/signal_set.cpp
+    coverage/neighbours.cpp
+    coverage/voronoi_cell.cpp
+    coverage/cell_moments.cpp
+    coverage/coverage_controller.cpp)
 fleet_firmware_options(fleet_firmware)
 target_link_libraries(fleet_firmware PUBLIC fleet_core fleet_can_codecs)
