@@ -14,6 +14,7 @@ add_library(fleet_firmware STATIC
     coverage/neighbours.cpp
     coverage/voronoi_cell.cpp
     coverage/cell_moments.cpp
-    coverage/coverage_controller.cpp)
+    coverage/coverage_controller.cpp
+    nodes/uav_node.cpp)
 fleet_firmware_options(fleet_firmware)
 target_link_libraries(fleet_firmware PUBLIC fleet_core fleet_can_codecs)

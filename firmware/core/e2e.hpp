@@ -25,9 +25,13 @@ class AliveCounterTx {
 public:
     std::uint8_t next() {
         const std::uint8_t value = value_;
-        value_ = static_cast<std::uint8_t>((value_ + 1u) % kAliveCounterModulo);
+        advance();
         return value;
     }
+    /// The counter the next frame carries; advance() once that frame is really sent,
+    /// so a frame that could not be built leaves no gap at the receivers.
+    std::uint8_t peek() const { return value_; }
+    void advance() { value_ = static_cast<std::uint8_t>((value_ + 1u) % kAliveCounterModulo); }
 
 private:
     std::uint8_t value_ = 0;

@@ -6,6 +6,8 @@
 // the lower UAV index. Cost of every predicate: a few integer multiply-adds.
 #include <cstdint>
 
+#include "core/rounding.hpp"
+
 namespace fleet::coverage {
 
 constexpr std::int64_t kLatticePerM = 2048;
@@ -21,11 +23,9 @@ struct LatticePoint {
 /// Snaps a position (metres) to the lattice, round half away from zero. Requires a finite
 /// position with |x|, |y| <= kMaxAbsPositionM (callers check position_in_domain first).
 inline LatticePoint to_lattice(float x_m, float y_m) {
-    const float sx = x_m * static_cast<float>(kLatticePerM);
-    const float sy = y_m * static_cast<float>(kLatticePerM);
-    LatticePoint p;
-    p.x = static_cast<std::int64_t>(sx >= 0.0f ? sx + 0.5f : sx - 0.5f);
-    p.y = static_cast<std::int64_t>(sy >= 0.0f ? sy + 0.5f : sy - 0.5f);
+    LatticePoint p;  // x 2048 is exact in float; the rounding is exact too
+    p.x = core::round_half_away(x_m * static_cast<float>(kLatticePerM));
+    p.y = core::round_half_away(y_m * static_cast<float>(kLatticePerM));
     return p;
 }
 

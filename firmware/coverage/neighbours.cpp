@@ -3,11 +3,6 @@
 namespace fleet::coverage {
 
 namespace {
-std::int64_t snapped(float metres) {
-    const float s = metres * static_cast<float>(kLatticePerM);
-    return static_cast<std::int64_t>(s >= 0.0f ? s + 0.5f : s - 0.5f);
-}
-
 std::int64_t distance2(const LatticePoint& a, const LatticePoint& b) {
     const std::int64_t dx = a.x - b.x, dy = a.y - b.y;
     return dx * dx + dy * dy;
@@ -18,7 +13,7 @@ void prepare_neighbours(std::uint8_t self_id, const LatticePoint& self, const Ne
                         const CoverageParams& params, NeighbourSet& out) {
     out.count = 0;
     out.rejects = NeighbourRejects{};
-    const std::int64_t rc = snapped(params.comm_radius_m);
+    const std::int64_t rc = to_lattice(params.comm_radius_m, 0.0f).x;
     std::int64_t dist2[kMaxNeighbours] = {};
     for (std::size_t k = 0; k < heard_count; ++k) {
         const Neighbour& h = heard[k];

@@ -136,7 +136,8 @@ def families():
                "centroid c_V and mass M_V of UAV i's cell, eq. (8) (for phi2)", [
                    position("CentroidX", "centroid c_V x"),
                    position("CentroidY", "centroid c_V y"),
-                   Signal("Mass", 12, 1e-4, 0.0, 0.0, 0.4095, comment="cell mass M_V, eq. (8a)"),
+                   Signal("MassLog10", 12, 0.01, -40.0, -40.0, 0.95,
+                          comment="log10 of the cell mass M_V, eq. (8a); -40 for M_V <= 1e-40"),
                    tick_echo(),
                ]))
     add(Family("UAV_SignalDet", 0x1C0, FLEET_UAVS, "UAV_{i}", 100, "Event",

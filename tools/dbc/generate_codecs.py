@@ -232,6 +232,7 @@ CODECS_HEAD = """#pragma once
 
 #include "core/codec_status.hpp"
 #include "core/e2e.hpp"
+#include "core/rounding.hpp"
 #include "hal/can_frame.hpp"
 
 namespace fleet::can {
@@ -261,8 +262,7 @@ inline CodecStatus to_raw(float value, float factor, float offset, float min, fl
                           std::int64_t raw_min, std::int64_t raw_max, std::int64_t& raw) {
     if (!(value == value) || value - value != 0.0f) return CodecStatus::NotFinite;
     if (value < min || value > max) return CodecStatus::OutOfRange;
-    const float scaled = (value - offset) / factor;
-    const std::int64_t r = static_cast<std::int64_t>(scaled >= 0.0f ? scaled + 0.5f : scaled - 0.5f);
+    const std::int64_t r = core::round_half_away((value - offset) / factor);
     if (r < raw_min || r > raw_max) return CodecStatus::OutOfRange;
     raw = r;
     return CodecStatus::Ok;

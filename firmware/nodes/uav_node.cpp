@@ -1,0 +1,245 @@
+#include "nodes/uav_node.hpp"
+
+#include <cmath>
+
+namespace fleet::nodes {
+
+using core::CodecStatus;
+
+template <int N>
+UavNode<N>::UavNode(const UavNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock)
+    : config_(config), port_(port), cpu_clock_(cpu_clock), controller_(config.coverage) {}
+
+template <int N>
+void UavNode<N>::acceptance_filters(std::uint8_t uav_index, hal::CanFilter* out) {
+    constexpr std::uint32_t kFamily = 0x7E0u;  // a 32-ID family block
+    constexpr std::uint32_t kExact = 0x7FFu;
+    out[0] = {can::SimSync::kBaseId, kExact, false};
+    out[1] = {can::UavState::kBaseId, kFamily, false};
+    out[2] = {can::SimSignalSense::kBaseId + uav_index, kExact, false};
+    out[3] = {can::SimObstacleSense::kBaseId + uav_index, kExact, false};
+    out[4] = {can::SimObstacleMotion::kBaseId + uav_index, kExact, false};
+    out[5] = {can::UavSignalDet::kBaseId, kFamily, false};
+    out[6] = {can::UavObstacleDet::kBaseId, kFamily, false};
+    out[7] = {can::UavObstacleMotion::kBaseId, kFamily, false};
+}
+
+template <int N>
+void UavNode<N>::on_frame(const hal::CanFrame& f) {
+    const std::uint8_t self = config_.uav_index;
+    const auto instance_of = [&f](std::uint32_t base) { return static_cast<std::uint8_t>(f.id - base); };
+    if (sync_in_.owns(f)) {
+        if (sync_in_.offer(f, rejects_) == CodecStatus::Ok) on_sync(sync_in_.latest(0));
+    } else if (states_in_.owns(f)) {
+        states_in_.offer(f, rejects_);
+    } else if (signal_sense_in_.owns(f)) {
+        const std::uint8_t i = instance_of(can::SimSignalSense::kBaseId);
+        if (signal_sense_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        if (i != self) { ++counters_.foreign_frames; return; }
+        const can::SimSignalSense& m = signal_sense_in_.latest(i);
+        learn_signal(m.signal_index, m.pos_x_m, m.pos_y_m, m.sigma_m, true);
+    } else if (obstacle_sense_in_.owns(f)) {
+        const std::uint8_t i = instance_of(can::SimObstacleSense::kBaseId);
+        if (obstacle_sense_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        if (i != self) { ++counters_.foreign_frames; return; }
+        const can::SimObstacleSense& m = obstacle_sense_in_.latest(i);
+        learn_obstacle(m.obstacle_index, m.pos_x_m, m.pos_y_m, m.radius_m, true);
+    } else if (obstacle_motion_in_.owns(f)) {
+        const std::uint8_t i = instance_of(can::SimObstacleMotion::kBaseId);
+        if (obstacle_motion_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        if (i != self) { ++counters_.foreign_frames; return; }
+        const can::SimObstacleMotion& m = obstacle_motion_in_.latest(i);
+        obstacles_.set_velocity(m.obstacle_index, m.vel_x_mps, m.vel_y_mps);
+    } else if (signal_det_in_.owns(f)) {
+        const std::uint8_t i = instance_of(can::UavSignalDet::kBaseId);
+        if (signal_det_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        const can::UavSignalDet& m = signal_det_in_.latest(i);
+        learn_signal(m.signal_index, m.pos_x_m, m.pos_y_m, m.sigma_m, false);
+    } else if (obstacle_det_in_.owns(f)) {
+        const std::uint8_t i = instance_of(can::UavObstacleDet::kBaseId);
+        if (obstacle_det_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        const can::UavObstacleDet& m = obstacle_det_in_.latest(i);
+        learn_obstacle(m.obstacle_index, m.pos_x_m, m.pos_y_m, m.radius_m, false);
+    } else if (obstacle_motion_det_in_.owns(f)) {
+        const std::uint8_t i = instance_of(can::UavObstacleMotion::kBaseId);
+        if (obstacle_motion_det_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        const can::UavObstacleMotion& m = obstacle_motion_det_in_.latest(i);
+        obstacles_.set_velocity(m.obstacle_index, m.vel_x_mps, m.vel_y_mps);
+    } else {
+        rejects_.accept(CodecStatus::WrongId, f.id);  // nothing this node listens to
+    }
+}
+
+template <int N>
+void UavNode<N>::on_sync(const can::SimSync& sync) {
+    const hal::TimeNs start = cpu_clock_.now_ns();
+    tick_ = sync.tick;
+    tick_period_s_ = static_cast<float>(sync.tick_period_ms) * 1e-3f;
+    if (sync.phase == 0) {
+        coverage_step(sync);
+    } else if (sync.phase == 1) {
+        if (!handed_off_) send_handoff(sync);
+        hold_step(sync);
+    }
+    if (config_.status_period_ticks != 0 && sync.tick % config_.status_period_ticks == 0) send_status();
+    ++counters_.steps;
+    step_stats_.record(start, cpu_clock_.now_ns(), start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
+}
+
+template <int N>
+void UavNode<N>::coverage_step(const can::SimSync& sync) {
+    const std::uint8_t self = config_.uav_index;
+    if (!states_in_.has(self)) {
+        ++counters_.missing_own_state;
+        return;
+    }
+    const can::UavState& own = states_in_.latest(self);
+    if (own.tick_echo != static_cast<std::uint8_t>(sync.tick & 0xFFu)) ++counters_.stale_own_state;
+    std::size_t n = 0;
+    for (std::uint8_t i = 0; i < can::UavState::kInstances; ++i) {
+        if (i == self || !states_in_.has(i)) continue;
+        heard_[n++] = coverage::Neighbour{i, states_in_.latest(i).pos_x_m, states_in_.latest(i).pos_y_m};
+    }
+    controller_.update_signals(signals_);
+    last_output_ = controller_.step(self, own.pos_x_m, own.pos_y_m, heard_, n);
+
+    can::UavSetpoint sp;
+    sp.vel_x_mps = last_output_.vel_x_mps;
+    sp.vel_y_mps = last_output_.vel_y_mps;
+    sp.tick_echo = static_cast<std::uint8_t>(sync.tick & 0xFFu);
+    send(sp, setpoint_tx_);
+
+    can::UavCentroid c;
+    c.centroid_x_m = last_output_.moments.centroid_x_m;
+    c.centroid_y_m = last_output_.moments.centroid_y_m;
+    // Masses span many decades (1e-20 .. 1e-1): the frame carries log10 M_V, clamped to its field.
+    const float mass = last_output_.moments.mass;
+    const float log_mass = mass > 1e-38f ? std::log10(mass) : -40.0f;
+    c.mass_log10 = log_mass < -40.0f ? -40.0f : (log_mass > 0.95f ? 0.95f : log_mass);
+    c.tick_echo = sp.tick_echo;
+    send(c, centroid_tx_);
+    send_detections();
+}
+
+template <int N>
+void UavNode<N>::hold_step(const can::SimSync& sync) {
+    can::UavSetpoint sp;  // x* reached and handed off: hover there
+    sp.tick_echo = static_cast<std::uint8_t>(sync.tick & 0xFFu);
+    send(sp, setpoint_tx_);
+}
+
+template <int N>
+void UavNode<N>::send_handoff(const can::SimSync& sync) {
+    const std::uint8_t self = config_.uav_index;
+    handed_off_ = true;
+    if (!states_in_.has(self)) {
+        ++counters_.missing_own_state;
+        return;
+    }
+    can::UavHandoff h;
+    h.target_x_m = states_in_.latest(self).pos_x_m;
+    h.target_y_m = states_in_.latest(self).pos_y_m;
+    h.ugv_index = self;
+    h.obstacle_count = obstacles_.count();
+    send(h, handoff_tx_);
+    for (std::uint8_t k = 0; k < obstacles_.count(); ++k) {
+        const Obstacle& o = obstacles_[k];
+        can::UavObstacleDet d;
+        d.obstacle_index = o.index;
+        ObstacleBook::position_at(o, sync.tick, tick_period_s_, d.pos_x_m, d.pos_y_m);
+        d.radius_m = o.radius_m;
+        send(d, obstacle_det_tx_);
+        can::UavObstacleMotion mo;
+        mo.obstacle_index = o.index;
+        mo.vel_x_mps = o.vel_x_mps;
+        mo.vel_y_mps = o.vel_y_mps;
+        send(mo, obstacle_motion_tx_);
+    }
+}
+
+template <int N>
+void UavNode<N>::send_detections() {
+    std::uint8_t budget = kMaxDetectionsPerTick;
+    while (budget > 0 && pending_signal_count_ > 0) {
+        const std::uint8_t index = pending_signals_[--pending_signal_count_];
+        for (std::uint8_t k = 0; k < signals_.count(); ++k) {
+            if (signals_[k].index != index) continue;
+            can::UavSignalDet d;
+            d.signal_index = index;
+            d.pos_x_m = signals_[k].x_m;
+            d.pos_y_m = signals_[k].y_m;
+            d.sigma_m = signals_[k].sigma_m;
+            send(d, signal_det_tx_);
+        }
+        --budget;
+    }
+    while (budget > 0 && pending_obstacle_count_ > 0) {
+        const Obstacle* o = obstacles_.get(pending_obstacles_[--pending_obstacle_count_]);
+        --budget;
+        if (o == nullptr) continue;
+        can::UavObstacleDet d;
+        d.obstacle_index = o->index;
+        d.pos_x_m = o->x_m;
+        d.pos_y_m = o->y_m;
+        d.radius_m = o->radius_m;
+        send(d, obstacle_det_tx_);
+        can::UavObstacleMotion mo;
+        mo.obstacle_index = o->index;
+        mo.vel_x_mps = o->vel_x_mps;
+        mo.vel_y_mps = o->vel_y_mps;
+        send(mo, obstacle_motion_tx_);
+    }
+}
+
+template <int N>
+void UavNode<N>::send_status() {
+    can::UavStatus s;
+    s.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, 65535u));
+    s.step_time_max_us = static_cast<std::uint16_t>(core::saturate(step_stats_.max_ns() / hal::kNsPerUs, 65535u));
+    s.overruns = static_cast<std::uint8_t>(core::saturate(step_stats_.overruns(), 255u));
+    s.rx_rejected = static_cast<std::uint8_t>(core::saturate(rejects_.total(), 255u));
+    send(s, status_tx_);
+}
+
+template <int N>
+template <class Msg>
+void UavNode<N>::send(Msg& msg, core::AliveCounterTx& counter) {
+    msg.alive_counter = counter.peek();
+    hal::CanFrame frame;
+    if (can::encode(msg, config_.uav_index, frame) != CodecStatus::Ok) {
+        ++counters_.encode_refused;
+        return;
+    }
+    if (port_.send(frame) != hal::CanStatus::Ok) {
+        ++counters_.tx_failed;
+        return;
+    }
+    counter.advance();
+}
+
+template <int N>
+void UavNode<N>::learn_signal(std::uint8_t index, float x_m, float y_m, float sigma_m, bool own_sensing) {
+    const coverage::SignalAdd r = signals_.add(coverage::Signal{index, x_m, y_m, sigma_m});
+    if (r == coverage::SignalAdd::Invalid || r == coverage::SignalAdd::Full) {
+        ++counters_.signals_rejected;
+        return;
+    }
+    if (!own_sensing || r != coverage::SignalAdd::Added) return;
+    if (pending_signal_count_ < coverage::SignalSet::kCapacity) pending_signals_[pending_signal_count_++] = index;
+}
+
+template <int N>
+void UavNode<N>::learn_obstacle(std::uint8_t index, float x_m, float y_m, float radius_m, bool own_sensing) {
+    const ObstacleBook::Update r = obstacles_.observe(index, x_m, y_m, radius_m, tick_);
+    if (r == ObstacleBook::Update::Full) {
+        ++counters_.obstacles_rejected;
+        return;
+    }
+    if (!own_sensing || r != ObstacleBook::Update::Added) return;
+    if (pending_obstacle_count_ < ObstacleBook::kCapacity) pending_obstacles_[pending_obstacle_count_++] = index;
+}
+
+template class UavNode<100>;
+template class UavNode<200>;
+
+}  // namespace fleet::nodes

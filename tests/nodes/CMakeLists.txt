@@ -1,0 +1,4 @@
+# Node glue (frames in -> step -> frames out) over the loopback bus.
+fleet_add_cpputest(test_uav_node LABEL coverage
+    SOURCES test_uav_node.cpp
+    LIBS fleet_firmware fleet_hal_loopback fleet_hal_linux)
