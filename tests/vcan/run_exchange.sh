@@ -10,7 +10,7 @@ mkdir -p "$work"
 rm -f "$work/ready" "$work/sent.json" "$work/bus.log"
 
 echo "run_exchange: bus $(ip -details -oneline link show "$iface" | grep -o 'vcan' | head -1 || echo '?') interface $iface on kernel $(uname -r)"
-candump -L -r 33554432 "$iface" > "$work/bus.log" &
+stdbuf -oL candump -L -r 33554432 "$iface" > "$work/bus.log" &
 dump=$!
 sleep 0.3  # candump must be bound before the first frame
 "$peer" receive "$iface" "$frames" "$work/ready" &
@@ -21,7 +21,11 @@ for _ in $(seq 1 200); do [ -f "$work/ready" ] && break; sleep 0.05; done
 tx_rc=$?
 wait $rx
 rx_rc=$?
-sleep 0.3
+# candump may lag behind on a loaded host: wait (bounded) until it has written every frame.
+for _ in $(seq 1 300); do
+    [ "$(wc -l < "$work/bus.log")" -ge "$frames" ] && break
+    sleep 0.1
+done
 kill $dump 2>/dev/null
 wait $dump 2>/dev/null
 echo "run_exchange: sender exit $tx_rc, receiver exit $rx_rc, candump recorded $(wc -l < "$work/bus.log") frames"
