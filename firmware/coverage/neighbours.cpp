@@ -15,15 +15,21 @@ void prepare_neighbours(std::uint8_t self_id, const LatticePoint& self, const Ne
     out.rejects = NeighbourRejects{};
     const std::int64_t rc = to_lattice(params.comm_radius_m, 0.0f).x;
     std::int64_t dist2[kMaxNeighbours] = {};
+    std::uint64_t seen[4] = {};  // IDs taken so far (256 possible): duplicates in O(1)
+    const auto take = [&seen](std::uint8_t id) {
+        const std::uint64_t bit = 1ull << (id & 63u);
+        const bool had = (seen[id >> 6] & bit) != 0u;
+        seen[id >> 6] |= bit;
+        return had;
+    };
+    take(self_id);
     for (std::size_t k = 0; k < heard_count; ++k) {
         const Neighbour& h = heard[k];
         if (!position_in_domain(h.x_m, h.y_m)) {
             ++out.rejects.invalid_position;
             continue;
         }
-        bool duplicate = h.id == self_id;
-        for (std::uint8_t i = 0; i < out.count && !duplicate; ++i) duplicate = out.id[i] == h.id;
-        if (duplicate) {
+        if (take(h.id)) {
             ++out.rejects.duplicate_id;
             continue;
         }
