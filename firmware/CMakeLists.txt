@@ -15,6 +15,10 @@ add_library(fleet_firmware STATIC
     coverage/voronoi_cell.cpp
     coverage/cell_moments.cpp
     coverage/coverage_controller.cpp
-    nodes/uav_node.cpp)
+    nodes/uav_node.cpp
+    nodes/ugv_node.cpp
+    planner/planner_params.cpp
+    planner/composite_barrier.cpp
+    planner/ugv_planner.cpp)
 fleet_firmware_options(fleet_firmware)
 target_link_libraries(fleet_firmware PUBLIC fleet_core fleet_can_codecs)

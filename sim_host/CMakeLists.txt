@@ -1,4 +1,20 @@
-# The simulated world and host-side plumbing. So far: candump log format.
+# The simulated world and host-side plumbing: candump log format, scenarios, the
+# simulator core (time master), trace files, the in-process mission and the apps.
 add_library(fleet_candump STATIC candump/candump_format.cpp)
 target_include_directories(fleet_candump PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fleet_candump PUBLIC fleet_hal)
+
+find_package(nlohmann_json 3 REQUIRED)
+add_library(fleet_sim STATIC
+    scenario/scenario.cpp
+    scenario/scenario_summary.cpp
+    world/world.cpp
+    trace/trace_writer.cpp
+    lockstep/sim_core.cpp
+    inproc/inproc_mission.cpp)
+target_include_directories(fleet_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fleet_sim PUBLIC fleet_firmware fleet_candump fleet_hal_loopback nlohmann_json::nlohmann_json)
+target_compile_options(fleet_sim PRIVATE -Wall -Wextra -Wshadow)
+
+add_executable(fleet_mission_inproc apps/fleet_mission_inproc.cpp)
+target_link_libraries(fleet_mission_inproc PRIVATE fleet_sim)

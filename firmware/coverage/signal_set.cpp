@@ -25,7 +25,15 @@ SignalAdd SignalSet::add(const Signal& s) {
         ++rejected_;
         return SignalAdd::Full;
     }
-    signals_[count_++] = s;
+    // Kept sorted by index: the density table then sums in the same order whatever the
+    // order the signals were learnt in (bit-identical runs across transports, DESIGN §6).
+    std::uint8_t pos = count_;
+    while (pos > 0 && signals_[pos - 1].index > s.index) {
+        signals_[pos] = signals_[pos - 1];
+        --pos;
+    }
+    signals_[pos] = s;
+    ++count_;
     ++version_;
     return SignalAdd::Added;
 }

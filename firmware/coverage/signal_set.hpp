@@ -2,7 +2,7 @@
 // The environmental signals a UAV knows so far (from its own sensing and from other
 // UAVs' detections on the bus). Fixed capacity; a signal is identified by its scenario
 // index. version() changes whenever the set does, so the density table is rebuilt
-// only then (not every step).
+// only then (not every step). Stored in index order, independent of arrival order.
 #include <cstdint>
 
 namespace fleet::coverage {

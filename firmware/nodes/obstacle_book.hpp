@@ -1,6 +1,6 @@
 #pragma once
 // Obstacles a node knows: centre at the tick it was observed, radius, velocity.
-// Fixed capacity, identified by scenario index; position_at() extrapolates moving
+// Fixed capacity, identified by scenario index, kept in index order; position_at() extrapolates moving
 // obstacles with constant velocity (what the handoff gives the UGVs at t_c).
 #include <cstdint>
 
@@ -30,7 +30,14 @@ public:
                 ++full_rejects_;
                 return Update::Full;
             }
-            o = &items_[count_++];
+            // Sorted by index: consumers iterate in the same order whatever the arrival order.
+            std::uint8_t pos = count_;
+            while (pos > 0 && items_[pos - 1].index > index) {
+                items_[pos] = items_[pos - 1];
+                --pos;
+            }
+            ++count_;
+            o = &items_[pos];
             *o = Obstacle{};
             o->index = index;
             o->x_m = x_m;

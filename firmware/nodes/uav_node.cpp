@@ -6,6 +6,27 @@ namespace fleet::nodes {
 
 using core::CodecStatus;
 
+namespace {
+// Announcement queues in index order, so what goes out in which tick does not depend on
+// the order detections arrived in within a tick (DESIGN §6).
+void push_sorted(std::uint8_t* q, std::uint8_t& n, std::uint8_t capacity, std::uint8_t v) {
+    if (n == capacity) return;
+    std::uint8_t pos = n++;
+    while (pos > 0 && q[pos - 1] > v) {
+        q[pos] = q[pos - 1];
+        --pos;
+    }
+    q[pos] = v;
+}
+
+std::uint8_t pop_front(std::uint8_t* q, std::uint8_t& n) {
+    const std::uint8_t v = q[0];
+    for (std::uint8_t i = 1; i < n; ++i) q[i - 1] = q[i];
+    --n;
+    return v;
+}
+}  // namespace
+
 template <int N>
 UavNode<N>::UavNode(const UavNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock)
     : config_(config), port_(port), cpu_clock_(cpu_clock), controller_(config.coverage) {}
@@ -161,7 +182,7 @@ template <int N>
 void UavNode<N>::send_detections() {
     std::uint8_t budget = kMaxDetectionsPerTick;
     while (budget > 0 && pending_signal_count_ > 0) {
-        const std::uint8_t index = pending_signals_[--pending_signal_count_];
+        const std::uint8_t index = pop_front(pending_signals_, pending_signal_count_);
         for (std::uint8_t k = 0; k < signals_.count(); ++k) {
             if (signals_[k].index != index) continue;
             can::UavSignalDet d;
@@ -174,7 +195,7 @@ void UavNode<N>::send_detections() {
         --budget;
     }
     while (budget > 0 && pending_obstacle_count_ > 0) {
-        const Obstacle* o = obstacles_.get(pending_obstacles_[--pending_obstacle_count_]);
+        const Obstacle* o = obstacles_.get(pop_front(pending_obstacles_, pending_obstacle_count_));
         --budget;
         if (o == nullptr) continue;
         can::UavObstacleDet d;
@@ -201,21 +222,6 @@ void UavNode<N>::send_status() {
     send(s, status_tx_);
 }
 
-template <int N>
-template <class Msg>
-void UavNode<N>::send(Msg& msg, core::AliveCounterTx& counter) {
-    msg.alive_counter = counter.peek();
-    hal::CanFrame frame;
-    if (can::encode(msg, config_.uav_index, frame) != CodecStatus::Ok) {
-        ++counters_.encode_refused;
-        return;
-    }
-    if (port_.send(frame) != hal::CanStatus::Ok) {
-        ++counters_.tx_failed;
-        return;
-    }
-    counter.advance();
-}
 
 template <int N>
 void UavNode<N>::learn_signal(std::uint8_t index, float x_m, float y_m, float sigma_m, bool own_sensing) {
@@ -225,7 +231,7 @@ void UavNode<N>::learn_signal(std::uint8_t index, float x_m, float y_m, float si
         return;
     }
     if (!own_sensing || r != coverage::SignalAdd::Added) return;
-    if (pending_signal_count_ < coverage::SignalSet::kCapacity) pending_signals_[pending_signal_count_++] = index;
+    push_sorted(pending_signals_, pending_signal_count_, coverage::SignalSet::kCapacity, index);
 }
 
 template <int N>
@@ -236,7 +242,7 @@ void UavNode<N>::learn_obstacle(std::uint8_t index, float x_m, float y_m, float 
         return;
     }
     if (!own_sensing || r != ObstacleBook::Update::Added) return;
-    if (pending_obstacle_count_ < ObstacleBook::kCapacity) pending_obstacles_[pending_obstacle_count_++] = index;
+    push_sorted(pending_obstacles_, pending_obstacle_count_, ObstacleBook::kCapacity, index);
 }
 
 template class UavNode<100>;

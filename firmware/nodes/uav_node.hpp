@@ -26,6 +26,7 @@
 #include "fleet_can/codecs.hpp"
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
+#include "nodes/frame_tx.hpp"
 #include "nodes/obstacle_book.hpp"
 
 namespace fleet::nodes {
@@ -41,8 +42,6 @@ struct UavNodeCounters {
     std::uint32_t steps = 0;
     std::uint32_t stale_own_state = 0;     ///< step ran on an own state older than this tick
     std::uint32_t missing_own_state = 0;   ///< no own state ever: step skipped
-    std::uint32_t encode_refused = 0;      ///< a value could not be encoded (range/NaN): frame not sent
-    std::uint32_t tx_failed = 0;           ///< port refused a frame
     std::uint32_t signals_rejected = 0;    ///< sigma <= 0, bad centre, or set full
     std::uint32_t obstacles_rejected = 0;  ///< book full
     std::uint32_t foreign_frames = 0;      ///< accepted frames addressed to another UAV (ignored)
@@ -66,6 +65,7 @@ public:
     const core::RejectCounters& rejects() const { return rejects_; }
     const UavNodeCounters& counters() const { return counters_; }
     const core::StepStats& step_stats() const { return step_stats_; }
+    const TxCounters& tx_counters() const { return tx_; }
     const coverage::CoverageOutput& last_output() const { return last_output_; }
     const coverage::SignalSet& signals() const { return signals_; }
     const ObstacleBook& obstacles() const { return obstacles_; }
@@ -80,7 +80,9 @@ private:
     void send_detections();
     void send_status();
     template <class Msg>
-    void send(Msg& msg, core::AliveCounterTx& counter);
+    void send(Msg& msg, core::AliveCounterTx& counter) {
+        send_frame(port_, msg, config_.uav_index, counter, tx_);
+    }
     void learn_signal(std::uint8_t index, float x_m, float y_m, float sigma_m, bool own_sensing);
     void learn_obstacle(std::uint8_t index, float x_m, float y_m, float radius_m, bool own_sensing);
 
@@ -104,6 +106,7 @@ private:
     core::AliveCounterTx setpoint_tx_, centroid_tx_, signal_det_tx_, obstacle_det_tx_, obstacle_motion_tx_,
         handoff_tx_, status_tx_;
     core::StepStats step_stats_;
+    TxCounters tx_;
     UavNodeCounters counters_;
     coverage::CoverageOutput last_output_;
 

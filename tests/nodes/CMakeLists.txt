@@ -2,3 +2,7 @@
 fleet_add_cpputest(test_uav_node LABEL coverage
     SOURCES test_uav_node.cpp
     LIBS fleet_firmware fleet_hal_loopback fleet_hal_linux)
+
+fleet_add_cpputest(test_ugv_node LABEL planner
+    SOURCES test_ugv_node.cpp
+    LIBS fleet_firmware fleet_hal_loopback fleet_hal_linux)

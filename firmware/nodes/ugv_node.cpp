@@ -1,0 +1,137 @@
+#include "nodes/ugv_node.hpp"
+
+namespace fleet::nodes {
+
+using core::CodecStatus;
+
+UgvNode::UgvNode(const UgvNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock)
+    : config_(config), port_(port), cpu_clock_(cpu_clock), planner_(config.planner) {}
+
+void UgvNode::acceptance_filters(std::uint8_t ugv_index, hal::CanFilter* out) {
+    (void)ugv_index;  // handoffs name their UGV in the payload: every UAV's is heard
+    constexpr std::uint32_t kFamily = 0x7E0u;
+    constexpr std::uint32_t kExact = 0x7FFu;
+    out[0] = {can::SimSync::kBaseId, kExact, false};
+    out[1] = {can::UgvState::kBaseId, kFamily, false};
+    out[2] = {can::UavHandoff::kBaseId, kFamily, false};
+    out[3] = {can::UavObstacleDet::kBaseId, kFamily, false};
+    out[4] = {can::UavObstacleMotion::kBaseId, kFamily, false};
+    out[5] = {can::MonAdvice::kBaseId, kExact, false};
+}
+
+void UgvNode::on_frame(const hal::CanFrame& f) {
+    const std::uint8_t self = config_.ugv_index;
+    if (sync_in_.owns(f)) {
+        if (sync_in_.offer(f, rejects_) == CodecStatus::Ok) on_sync(sync_in_.latest(0));
+    } else if (states_in_.owns(f)) {
+        states_in_.offer(f, rejects_);
+    } else if (handoff_in_.owns(f)) {
+        const auto i = static_cast<std::uint8_t>(f.id - can::UavHandoff::kBaseId);
+        if (handoff_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        const can::UavHandoff& h = handoff_in_.latest(i);
+        if (h.ugv_index != self) return;
+        has_target_ = true;
+        target_x_m_ = h.target_x_m;
+        target_y_m_ = h.target_y_m;
+    } else if (obstacle_in_.owns(f)) {
+        const auto i = static_cast<std::uint8_t>(f.id - can::UavObstacleDet::kBaseId);
+        if (obstacle_in_.offer(f, rejects_) != CodecStatus::Ok || !planning_) return;
+        const can::UavObstacleDet& o = obstacle_in_.latest(i);
+        if (obstacles_.observe(o.obstacle_index, o.pos_x_m, o.pos_y_m, o.radius_m, tick_) == ObstacleBook::Update::Full) {
+            ++counters_.obstacles_rejected;
+        }
+    } else if (motion_in_.owns(f)) {
+        const auto i = static_cast<std::uint8_t>(f.id - can::UavObstacleMotion::kBaseId);
+        if (motion_in_.offer(f, rejects_) != CodecStatus::Ok || !planning_) return;
+        const can::UavObstacleMotion& m = motion_in_.latest(i);
+        obstacles_.set_velocity(m.obstacle_index, m.vel_x_mps, m.vel_y_mps);
+    } else if (advice_in_.owns(f)) {
+        if (advice_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        const can::MonAdvice& a = advice_in_.latest(0);
+        if (a.ugv_index != self) return;
+        const bool clear = a.level == 0;
+        margin_add_m_ = clear ? 0.0f : a.margin_add_m;
+        gamma_scale_ = clear || a.gamma_scale <= 0.0f ? 1.0f : a.gamma_scale;
+    } else {
+        rejects_.accept(CodecStatus::WrongId, f.id);
+    }
+}
+
+void UgvNode::on_sync(const can::SimSync& sync) {
+    const hal::TimeNs start = cpu_clock_.now_ns();
+    tick_ = sync.tick;
+    tick_period_s_ = static_cast<float>(sync.tick_period_ms) * 1e-3f;
+    if (sync.phase >= 1) planning_ = true;
+    if (sync.phase == 1) {
+        plan(sync);
+    } else {
+        // Before t_c: wait at the base; after t_f: stopped.
+        last_output_ = planner::PlannerOutput{};
+        last_output_.qp_status = planner::qp::QpStatus::InvalidInput;
+        planner_.reset();
+    }
+    if (sync.phase <= 1) {
+        can::UgvSetpoint sp;
+        sp.vel_x_mps = last_output_.vel_x_mps;
+        sp.vel_y_mps = last_output_.vel_y_mps;
+        sp.tick_echo = static_cast<std::uint8_t>(sync.tick & 0xFFu);
+        send(sp, setpoint_tx_);
+    }
+    ++counters_.steps;
+    const hal::TimeNs end = cpu_clock_.now_ns();
+    step_stats_.record(start, end, start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
+
+    can::UgvStatus st;
+    st.slack = last_output_.slack > 4.095f ? 4.095f : last_output_.slack;
+    st.active_rows = static_cast<std::uint8_t>(core::saturate(last_output_.active_rows, 31u));
+    st.qp_iterations = static_cast<std::uint8_t>(core::saturate(last_output_.qp_iterations, 63u));
+    st.qp_status = sync.phase == 1 ? static_cast<std::uint8_t>(last_output_.qp_status) : 3u;  // 3: not run
+    std::uint8_t flags = 0;
+    if (last_output_.flags & planner::kFlagTargetReached) flags |= 1u;
+    if (last_output_.flags & planner::kFlagStoppedAtBoundary) flags |= 2u;
+    if (last_output_.flags & planner::kFlagAdvised) flags |= 4u;
+    st.flags = flags;
+    st.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, 65535u));
+    send(st, status_tx_);
+}
+
+void UgvNode::plan(const can::SimSync& sync) {
+    const std::uint8_t self = config_.ugv_index;
+    if (!states_in_.has(self)) {
+        ++counters_.missing_own_state;
+        last_output_ = planner::PlannerOutput{};
+        return;
+    }
+    const can::UgvState& own = states_in_.latest(self);
+    if (own.tick_echo != static_cast<std::uint8_t>(sync.tick & 0xFFu)) ++counters_.stale_own_state;
+    for (std::uint8_t k = 0; k < obstacles_.count(); ++k) {
+        const Obstacle& o = obstacles_[k];
+        planner::ObstacleState& s = obstacle_now_[k];
+        ObstacleBook::position_at(o, sync.tick, tick_period_s_, s.x_m, s.y_m);
+        s.radius_m = o.radius_m;
+        s.vel_x_mps = o.vel_x_mps;
+        s.vel_y_mps = o.vel_y_mps;
+    }
+    std::uint8_t n_peers = 0;
+    for (std::uint8_t j = 0; j < can::UgvState::kInstances; ++j) {
+        if (j == self || !states_in_.has(j)) continue;
+        peers_[n_peers++] = planner::PeerState{j, states_in_.latest(j).pos_x_m, states_in_.latest(j).pos_y_m};
+    }
+    planner::PlannerInput in;
+    in.x_m = own.pos_x_m;
+    in.y_m = own.pos_y_m;
+    in.has_target = has_target_;
+    in.target_x_m = target_x_m_;
+    in.target_y_m = target_y_m_;
+    in.obstacles = obstacle_now_;
+    in.obstacle_count = obstacles_.count();
+    in.peers = peers_;
+    in.peer_count = n_peers;
+    in.margin_add_m = margin_add_m_;
+    in.gamma_scale = gamma_scale_;
+    last_output_ = planner_.step(in);
+    if (last_output_.flags & planner::kFlagQpFallback) ++counters_.qp_fallbacks;
+}
+
+
+}  // namespace fleet::nodes

@@ -1,0 +1,168 @@
+#include "planner/ugv_planner.hpp"
+
+#include <cmath>
+
+namespace fleet::planner {
+
+namespace {
+
+bool finite2(float a, float b) { return std::isfinite(a) && std::isfinite(b); }
+
+constexpr float kMaxAbsPositionM = 1000.0f;
+
+bool position_ok(float x, float y) {
+    return finite2(x, y) && std::fabs(x) <= kMaxAbsPositionM && std::fabs(y) <= kMaxAbsPositionM;
+}
+
+float move_toward(float v, float target, float step) {
+    if (v > target + step) return v - step;
+    if (v < target - step) return v + step;
+    return target;
+}
+
+}  // namespace
+
+UgvPlanner::UgvPlanner(const PlannerParams& params) : params_(params), params_ok_(params_valid(params)) {
+    // Objective |u - u_nom|^2 + kappa delta^2 = 1/2 z^T H z + f^T z + const.
+    problem_.H.setZero();
+    problem_.H(0, 0) = 2.0f;
+    problem_.H(1, 1) = 2.0f;
+    problem_.H(2, 2) = 2.0f * params_.slack_penalty;
+}
+
+void UgvPlanner::reset() {
+    last_vx_ = last_vy_ = 0.0f;
+    qp_.reset();
+}
+
+void UgvPlanner::brake(PlannerOutput& out) {
+    const float step = params_ok_ ? params_.max_accel_mps2 * params_.period_s : 0.0f;
+    last_vx_ = out.vel_x_mps = params_ok_ ? move_toward(last_vx_, 0.0f, step) : 0.0f;
+    last_vy_ = out.vel_y_mps = params_ok_ ? move_toward(last_vy_, 0.0f, step) : 0.0f;
+}
+
+PlannerOutput UgvPlanner::step(const PlannerInput& in) {
+    PlannerOutput out;
+    if (!params_ok_ || !position_ok(in.x_m, in.y_m)) {
+        out.flags = kFlagBadInput;
+        brake(out);
+        return out;
+    }
+    const bool target_ok = in.has_target && position_ok(in.target_x_m, in.target_y_m);
+    if (!target_ok) out.flags |= kFlagNoTarget;
+    const bool advised = in.margin_add_m > 0.0f || in.gamma_scale < 1.0f;
+    if (advised) out.flags |= kFlagAdvised;
+    const float margin = params_.margin_m + (std::isfinite(in.margin_add_m) && in.margin_add_m > 0.0f ? in.margin_add_m : 0.0f);
+    const float gamma_scale = (std::isfinite(in.gamma_scale) && in.gamma_scale > 0.0f && in.gamma_scale < 1.0f)
+                                  ? in.gamma_scale : 1.0f;
+
+    // Obstacles: drop invalid ones (counted), keep at most kMaxObstacles.
+    std::uint8_t n_obs = 0;
+    for (std::uint8_t l = 0; l < in.obstacle_count; ++l) {
+        const ObstacleState& o = in.obstacles[l];
+        const bool ok = position_ok(o.x_m, o.y_m) && std::isfinite(o.radius_m) && o.radius_m > 0.0f &&
+                        finite2(o.vel_x_mps, o.vel_y_mps);
+        if (!ok || n_obs == kMaxObstacles) {
+            ++out.rejected_inputs;
+            continue;
+        }
+        obstacles_[n_obs++] = o;
+        if (target_ok && std::hypot(in.target_x_m - o.x_m, in.target_y_m - o.y_m) < o.radius_m + margin) {
+            out.flags |= kFlagTargetInObstacle;
+        }
+    }
+
+    // Nominal input: descent of the attractive potential towards x*, saturated (DESIGN §4).
+    float ux_nom = 0.0f, uy_nom = 0.0f;
+    if (target_ok) {
+        ux_nom = -params_.kappa_f * (in.x_m - in.target_x_m);
+        uy_nom = -params_.kappa_f * (in.y_m - in.target_y_m);
+        const float n = std::sqrt(ux_nom * ux_nom + uy_nom * uy_nom);
+        if (n > params_.max_speed_mps) {
+            ux_nom *= params_.max_speed_mps / n;
+            uy_nom *= params_.max_speed_mps / n;
+        }
+        if (std::hypot(in.x_m - in.target_x_m, in.y_m - in.target_y_m) <= params_.epsilon_m) {
+            out.flags |= kFlagTargetReached;
+        }
+    }
+    out.nominal_x_mps = ux_nom;
+    out.nominal_y_mps = uy_nom;
+    problem_.f(0) = -2.0f * ux_nom;
+    problem_.f(1) = -2.0f * uy_nom;
+    problem_.f(2) = 0.0f;
+
+    // Rows A z >= b.
+    int r = 0;
+    const auto row = [this, &r](float a0, float a1, float a2, float bound) {
+        problem_.A(r, 0) = a0;
+        problem_.A(r, 1) = a1;
+        problem_.A(r, 2) = a2;
+        problem_.b(r) = bound;
+        ++r;
+    };
+    out.barrier = composite_barrier(in.x_m, in.y_m, obstacles_, n_obs, margin, params_.eta);
+    if (out.barrier.valid) {  // (20) with slack (22): grad b . u + db/dt >= -gamma b - delta
+        row(out.barrier.grad_x, out.barrier.grad_y, 1.0f,
+            -params_.gamma * gamma_scale * out.barrier.b - out.barrier.db_dt);
+    }
+    const float vmax = params_.max_speed_mps, dv = params_.max_accel_mps2 * params_.period_s;
+    row(1.0f, 0.0f, 0.0f, -vmax);
+    row(-1.0f, 0.0f, 0.0f, -vmax);
+    row(0.0f, 1.0f, 0.0f, -vmax);
+    row(0.0f, -1.0f, 0.0f, -vmax);
+    row(1.0f, 0.0f, 0.0f, last_vx_ - dv);
+    row(-1.0f, 0.0f, 0.0f, -(last_vx_ + dv));
+    row(0.0f, 1.0f, 0.0f, last_vy_ - dv);
+    row(0.0f, -1.0f, 0.0f, -(last_vy_ + dv));
+    row(0.0f, 0.0f, 1.0f, 0.0f);  // delta >= 0
+    if (params_.inter_ugv) {
+        // Nearest peers within range, each half of h_ij = |x_i - x_j|^2 - d_min^2.
+        bool used[32] = {};
+        for (std::uint8_t k = 0; k < kMaxPeerRows; ++k) {
+            int best = -1;
+            float best_d2 = kPeerRangeM * kPeerRangeM;
+            for (std::uint8_t j = 0; j < in.peer_count && j < 32; ++j) {
+                if (used[j]) continue;
+                if (!position_ok(in.peers[j].x_m, in.peers[j].y_m)) {
+                    used[j] = true;
+                    ++out.rejected_inputs;
+                    continue;
+                }
+                const float px = in.x_m - in.peers[j].x_m, py = in.y_m - in.peers[j].y_m;
+                const float d2 = px * px + py * py;
+                if (d2 <= best_d2) {
+                    best_d2 = d2;
+                    best = j;
+                }
+            }
+            if (best < 0) break;
+            used[best] = true;
+            const float px = in.x_m - in.peers[best].x_m, py = in.y_m - in.peers[best].y_m;
+            const float dmin = params_.min_separation_m;
+            row(2.0f * px, 2.0f * py, 0.0f, -0.5f * params_.inter_ugv_gamma * (best_d2 - dmin * dmin));
+        }
+    }
+    if (out.rejected_inputs != 0) out.flags |= kFlagInputRejected;
+    problem_.rows = r;
+    out.rows = static_cast<std::uint8_t>(r);
+
+    out.qp_status = qp_.solve(problem_, solution_);
+    out.qp_iterations = solution_.iterations;
+    out.active_rows = solution_.active_count;
+    if (out.qp_status != qp::QpStatus::Optimal || !finite2(solution_.u(0), solution_.u(1))) {
+        out.flags |= kFlagQpFallback;
+        brake(out);
+        return out;
+    }
+    last_vx_ = out.vel_x_mps = solution_.u(0);
+    last_vy_ = out.vel_y_mps = solution_.u(1);
+    out.slack = solution_.u(2) > 0.0f ? solution_.u(2) : 0.0f;
+    const bool still = std::hypot(out.vel_x_mps, out.vel_y_mps) < kStoppedSpeedMps;
+    if (still && target_ok && !(out.flags & kFlagTargetReached) && (out.flags & kFlagTargetInObstacle)) {
+        out.flags |= kFlagStoppedAtBoundary;
+    }
+    return out;
+}
+
+}  // namespace fleet::planner

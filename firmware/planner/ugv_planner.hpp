@@ -1,0 +1,101 @@
+#pragma once
+// One UGV planning step (paper §3.4, DESIGN §4): the QP of eq. (21)-(22) over
+// z = (u_x, u_y, delta):
+//     minimise |u - u_nom|^2 + kappa delta^2,   u_nom = -kappa_f (x - x*) saturated
+//     s.t.  grad b . u + db/dt >= -gamma b - delta     composite obstacle CBF (eq. 19-20)
+//           |u_x|, |u_y| <= max_speed                  velocity box (6d)
+//           |u - u_prev| <= max_accel T per axis        rate box (6d)
+//           delta >= 0
+//           2 (x - x_j) . u >= -gamma_ij (|x - x_j|^2 - d_min^2) / 2   per nearby UGV j
+// The printed APF "gradient" (13)-(15) does not depend on u, so it cannot shape the QP;
+// the intended controller tracks the attractive-potential descent direction u_nom
+// (DESIGN §4). Inter-UGV rows split each pairwise barrier in half, as decentralised
+// barrier certificates do, so each UGV needs only its neighbours' positions.
+// Safe command on failure (invalid input, infeasible QP, iteration limit): brake at
+// the rate limit towards standstill, with a flag. Never a NaN.
+#include <cstdint>
+
+#include "planner/composite_barrier.hpp"
+#include "planner/planner_params.hpp"
+#include "planner/qp/dense_qp.hpp"
+
+namespace fleet::planner {
+
+constexpr int kQpVars = 3;
+constexpr int kQpRows = 20;  ///< CBF 1 + velocity box 4 + rate box 4 + delta 1 + peers 8 (+2 spare)
+constexpr std::uint8_t kMaxObstacles = 16;
+constexpr std::uint8_t kMaxPeerRows = 8;
+constexpr float kPeerRangeM = 10.0f;  ///< peers farther than this get no row
+constexpr float kStoppedSpeedMps = 0.05f;
+
+struct PeerState {
+    std::uint8_t id = 0;
+    float x_m = 0.0f;
+    float y_m = 0.0f;
+};
+
+struct PlannerInput {
+    float x_m = 0.0f;
+    float y_m = 0.0f;
+    bool has_target = false;
+    float target_x_m = 0.0f;
+    float target_y_m = 0.0f;
+    const ObstacleState* obstacles = nullptr;
+    std::uint8_t obstacle_count = 0;
+    const PeerState* peers = nullptr;
+    std::uint8_t peer_count = 0;
+    float margin_add_m = 0.0f;  ///< monitor advice: added to the margin
+    float gamma_scale = 1.0f;   ///< monitor advice: multiplies gamma, (0, 1]
+};
+
+enum PlannerFlag : std::uint16_t {
+    kFlagTargetReached = 1u << 0,
+    kFlagStoppedAtBoundary = 1u << 1,  ///< standing still short of the target (target inside an obstacle)
+    kFlagAdvised = 1u << 2,
+    kFlagTargetInObstacle = 1u << 3,
+    kFlagQpFallback = 1u << 4,         ///< QP failed: braking
+    kFlagBadInput = 1u << 5,           ///< own position invalid: braking
+    kFlagNoTarget = 1u << 6,
+    kFlagInputRejected = 1u << 7,      ///< some obstacle/peer dropped (invalid or over capacity)
+};
+
+struct PlannerOutput {
+    float vel_x_mps = 0.0f;
+    float vel_y_mps = 0.0f;
+    float slack = 0.0f;  ///< delta
+    float nominal_x_mps = 0.0f;
+    float nominal_y_mps = 0.0f;
+    BarrierValue barrier;
+    qp::QpStatus qp_status = qp::QpStatus::InvalidInput;
+    std::uint8_t qp_iterations = 0;
+    std::uint8_t active_rows = 0;
+    std::uint8_t rows = 0;
+    std::uint8_t rejected_inputs = 0;
+    std::uint16_t flags = 0;
+};
+
+class UgvPlanner {
+public:
+    explicit UgvPlanner(const PlannerParams& params);
+
+    /// One step. O(obstacles + peers + QP).
+    PlannerOutput step(const PlannerInput& in);
+    /// Forgets the previous command (rate box restarts from rest) and the warm start.
+    void reset();
+    const PlannerParams& params() const { return params_; }
+    bool params_ok() const { return params_ok_; }
+
+private:
+    void brake(PlannerOutput& out);
+
+    PlannerParams params_;
+    bool params_ok_;
+    qp::DenseQp<kQpVars, kQpRows> qp_;
+    qp::QpProblem<kQpVars, kQpRows> problem_;
+    qp::QpSolution<kQpVars, kQpRows> solution_;
+    ObstacleState obstacles_[kMaxObstacles];
+    float last_vx_ = 0.0f;
+    float last_vy_ = 0.0f;
+};
+
+}  // namespace fleet::planner

@@ -1,0 +1,47 @@
+// fleet_mission_inproc --scenario FILE --out DIR [--seed N]
+// The whole mission in one process over the loopback bus, in lockstep.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "inproc/inproc_mission.hpp"
+
+int main(int argc, char** argv) {
+    std::string scenario_path, out_dir;
+    long seed = -1;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (!std::strcmp(argv[i], "--scenario")) scenario_path = argv[i + 1];
+        else if (!std::strcmp(argv[i], "--out")) out_dir = argv[i + 1];
+        else if (!std::strcmp(argv[i], "--seed")) seed = std::strtol(argv[i + 1], nullptr, 10);
+        else {
+            std::fprintf(stderr, "fleet_mission_inproc: unknown option %s\n", argv[i]);
+            return 2;
+        }
+    }
+    if (scenario_path.empty()) {
+        std::fprintf(stderr, "usage: fleet_mission_inproc --scenario FILE [--out DIR] [--seed N]\n");
+        return 2;
+    }
+    fleet::sim::Scenario s;
+    std::string error;
+    if (!fleet::sim::load_scenario(scenario_path, s, error)) {
+        std::fprintf(stderr, "fleet_mission_inproc: %s\n", error.c_str());
+        return 2;
+    }
+    if (seed >= 0) s.seed = static_cast<std::uint32_t>(seed);
+    fleet::sim::InProcessOptions opt;
+    opt.out_dir = out_dir;
+    fleet::sim::InProcessMission mission(s, opt);
+    fleet::sim::MissionResult r;
+    if (!mission.run(r, error)) {
+        std::fprintf(stderr, "fleet_mission_inproc: %s\n", error.c_str());
+        return 1;
+    }
+    std::printf("fleet_mission_inproc: %s seed %u: %d ticks in %.2f s (%.0fx real time), %llu frames sent, "
+                "%llu missing\n",
+                s.name.c_str(), s.seed, r.ticks, r.wall_s, r.ticks * s.tick_period_ms / 1000.0 / r.wall_s,
+                static_cast<unsigned long long>(r.sim.frames_sent),
+                static_cast<unsigned long long>(r.sim.missing_frames));
+    return 0;
+}

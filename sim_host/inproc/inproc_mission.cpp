@@ -1,0 +1,91 @@
+#include "inproc/inproc_mission.hpp"
+
+#include <chrono>
+
+#include "apps/node_params.hpp"
+#include "scenario/scenario_summary.hpp"
+
+namespace fleet::sim {
+
+namespace {
+constexpr hal::TimeNs kStageNs = 1000;  // lets each stage's frames be delivered before the next
+}
+
+InProcessMission::InProcessMission(const Scenario& scenario, const InProcessOptions& options)
+    : scenario_(scenario), options_(options) {
+    hal::loopback::LoopbackBusConfig cfg;
+    cfg.pending_capacity = 4096;
+    cfg.tx_queue_limit = 4096;
+    cfg.rx_fifo_capacity = 1024;
+    bus_ = std::make_unique<hal::loopback::LoopbackBus>(clock_, cfg);
+    sim_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);
+    for (int i = 0; i < scenario.uavs; ++i) {
+        uav_ports_.push_back(std::make_unique<hal::loopback::LoopbackPort>(*bus_));
+        hal::CanFilter f[nodes::UavNode<100>::kFilterCount];
+        nodes::UavNode<100>::acceptance_filters(static_cast<std::uint8_t>(i), f);
+        uav_ports_.back()->set_filters(f, nodes::UavNode<100>::kFilterCount);
+        uavs_.push_back(std::make_unique<nodes::UavNode<100>>(uav_config(scenario, i), *uav_ports_.back(), cpu_clock_));
+    }
+    for (int i = 0; i < scenario.ugvs; ++i) {
+        ugv_ports_.push_back(std::make_unique<hal::loopback::LoopbackPort>(*bus_));
+        hal::CanFilter f[nodes::UgvNode::kFilterCount];
+        nodes::UgvNode::acceptance_filters(static_cast<std::uint8_t>(i), f);
+        ugv_ports_.back()->set_filters(f, nodes::UgvNode::kFilterCount);
+        ugvs_.push_back(std::make_unique<nodes::UgvNode>(ugv_config(scenario, i), *ugv_ports_.back(), cpu_clock_));
+    }
+}
+
+InProcessMission::~InProcessMission() = default;
+
+void InProcessMission::deliver_to_nodes(int tick) {
+    hal::CanFrame f;
+    for (std::size_t i = 0; i < uavs_.size(); ++i) {
+        const bool killed = options_.kill_uav_at_tick >= 0 && tick >= options_.kill_uav_at_tick &&
+                            static_cast<int>(i) == options_.kill_uav;
+        while (uav_ports_[i]->receive(f) == hal::CanStatus::Ok) {
+            if (!killed) uavs_[i]->on_frame(f);
+        }
+    }
+    for (std::size_t i = 0; i < ugvs_.size(); ++i) {
+        while (ugv_ports_[i]->receive(f) == hal::CanStatus::Ok) ugvs_[i]->on_frame(f);
+    }
+}
+
+bool InProcessMission::run(MissionResult& result, std::string& error) {
+    if (!options_.out_dir.empty()) {
+        traces_ = std::make_unique<TraceWriter>();
+        if (!traces_->open(options_.out_dir, error)) return false;
+        if (options_.bus_log) {
+            bus_log_ = std::make_unique<BusLog>();
+            if (!bus_log_->open(options_.out_dir, error)) return false;
+        }
+        if (!write_scenario_summary(scenario_, options_.out_dir, error)) return false;
+    }
+    core_ = std::make_unique<SimCore>(scenario_, *sim_port_, traces_.get(), bus_log_.get());
+    const auto wall0 = std::chrono::steady_clock::now();
+    const int ticks = core_->ticks_total();
+    hal::CanFrame f;
+    for (int tick = 0; tick < ticks; ++tick) {
+        clock_.advance_to(static_cast<hal::TimeNs>(tick) * static_cast<hal::TimeNs>(scenario_.tick_period_ms) *
+                          hal::kNsPerMs);
+        core_->send_inputs(tick);
+        clock_.advance_by(kStageNs);
+        bus_->process();
+        core_->send_sync(tick);
+        clock_.advance_by(kStageNs);
+        deliver_to_nodes(tick);
+        clock_.advance_by(kStageNs);
+        while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
+        core_->finish_tick(tick);
+    }
+    clock_.advance_by(kStageNs);
+    deliver_to_nodes(ticks);  // the nodes' answers to the final SYNC
+    while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
+    if (traces_) traces_->flush();
+    result.sim = core_->counters();
+    result.ticks = ticks;
+    result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return true;
+}
+
+}  // namespace fleet::sim

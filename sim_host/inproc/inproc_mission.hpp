@@ -1,0 +1,59 @@
+#pragma once
+// The whole mission in one process over the loopback bus: the same simulator core and
+// the same firmware nodes as the multi-process run over vcan, driven in lockstep by one
+// loop (deterministic; used by the Monte Carlo runs and the determinism test).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hal/loopback/loopback_bus.hpp"
+#include "hal/loopback/loopback_port.hpp"
+#include "hal/loopback/sim_clock.hpp"
+#include "lockstep/sim_core.hpp"
+#include "nodes/uav_node.hpp"
+#include "nodes/ugv_node.hpp"
+#include "scenario/scenario.hpp"
+
+namespace fleet::sim {
+
+struct InProcessOptions {
+    std::string out_dir;        ///< traces, bus log and scenario.json; empty: write nothing
+    bool bus_log = true;
+    int kill_uav_at_tick = -1;  ///< fault injection: that UAV node stops answering (index kill_uav)
+    int kill_uav = 0;
+};
+
+struct MissionResult {
+    SimCounters sim;
+    double wall_s = 0;
+    int ticks = 0;
+};
+
+class InProcessMission {
+public:
+    InProcessMission(const Scenario& scenario, const InProcessOptions& options);
+    ~InProcessMission();
+    InProcessMission(const InProcessMission&) = delete;
+    InProcessMission& operator=(const InProcessMission&) = delete;
+
+    /// Runs every tick to the end; false with `error` if an output could not be written.
+    bool run(MissionResult& result, std::string& error);
+
+private:
+    void deliver_to_nodes(int tick);
+
+    Scenario scenario_;
+    InProcessOptions options_;
+    hal::loopback::SimClock clock_;
+    hal::loopback::SimClock cpu_clock_;  // node step timing is meaningless in lockstep: fixed clock
+    std::unique_ptr<hal::loopback::LoopbackBus> bus_;
+    std::unique_ptr<hal::loopback::LoopbackPort> sim_port_;
+    std::vector<std::unique_ptr<hal::loopback::LoopbackPort>> uav_ports_, ugv_ports_;
+    std::vector<std::unique_ptr<nodes::UavNode<100>>> uavs_;
+    std::vector<std::unique_ptr<nodes::UgvNode>> ugvs_;
+    std::unique_ptr<TraceWriter> traces_;
+    std::unique_ptr<BusLog> bus_log_;
+    std::unique_ptr<SimCore> core_;
+};
+
+}  // namespace fleet::sim

@@ -1,0 +1,242 @@
+#include "lockstep/sim_core.hpp"
+
+#include <cmath>
+
+namespace fleet::sim {
+
+using core::CodecStatus;
+
+namespace {
+const char* verdict_name(std::uint8_t v) {
+    switch (v) {
+        case 1: return "satisfied";
+        case 2: return "violated";
+        case 3: return "unknown";
+        default: return "open";
+    }
+}
+
+double unbounded(double v) {  // the CAN field's ends mean "unbounded"
+    if (v <= -499.999) return -INFINITY;
+    if (v >= 499.999) return INFINITY;
+    return v;
+}
+}  // namespace
+
+SimCore::SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* traces, BusLog* bus_log)
+    : scenario_(scenario),
+      port_(port),
+      traces_(traces),
+      bus_log_(bus_log),
+      world_(scenario),
+      uav_state_tx_(static_cast<std::size_t>(scenario.uavs)),
+      ugv_state_tx_(static_cast<std::size_t>(scenario.ugvs)),
+      signal_tx_(static_cast<std::size_t>(scenario.uavs)),
+      obstacle_tx_(static_cast<std::size_t>(scenario.uavs)),
+      motion_tx_(static_cast<std::size_t>(scenario.uavs)),
+      uav_answered_(static_cast<std::size_t>(scenario.uavs), -1),
+      ugv_answered_(static_cast<std::size_t>(scenario.ugvs), -1),
+      uav_missed_(static_cast<std::size_t>(scenario.uavs), 0),
+      ugv_missed_(static_cast<std::size_t>(scenario.ugvs), 0),
+      ugv_has_target_(static_cast<std::size_t>(scenario.ugvs), false),
+      ugv_target_x_(static_cast<std::size_t>(scenario.ugvs), 0.0),
+      ugv_target_y_(static_cast<std::size_t>(scenario.ugvs), 0.0) {}
+
+std::uint8_t SimCore::phase(int tick) const {
+    if (tick < scenario_.ticks_to_tc()) return 0;
+    if (tick <= scenario_.ticks_to_tf()) return 1;
+    return 2;
+}
+
+template <class Msg>
+void SimCore::send(Msg& msg, std::uint8_t instance, core::AliveCounterTx& counter) {
+    msg.alive_counter = counter.peek();
+    hal::CanFrame f;
+    if (can::encode(msg, instance, f) != CodecStatus::Ok || port_.send(f) != hal::CanStatus::Ok) {
+        ++counters_.send_failures;
+        return;
+    }
+    counter.advance();
+    ++counters_.frames_sent;
+    if (bus_log_ != nullptr) bus_log_->record(now_ns_, f);
+}
+
+void SimCore::send_inputs(int tick) {
+    current_tick_ = tick;
+    now_ns_ = static_cast<hal::TimeNs>(tick) * static_cast<hal::TimeNs>(scenario_.tick_period_ms) * hal::kNsPerMs;
+    const auto echo = static_cast<std::uint8_t>(tick & 0xFF);
+    for (int i = 0; i < scenario_.uavs; ++i) {
+        can::UavState s;
+        s.pos_x_m = static_cast<float>(world_.uavs()[static_cast<std::size_t>(i)].x_m);
+        s.pos_y_m = static_cast<float>(world_.uavs()[static_cast<std::size_t>(i)].y_m);
+        s.tick_echo = echo;
+        send(s, static_cast<std::uint8_t>(i), uav_state_tx_[static_cast<std::size_t>(i)]);
+    }
+    for (int i = 0; i < scenario_.ugvs; ++i) {
+        can::UgvState s;
+        s.pos_x_m = static_cast<float>(world_.ugvs()[static_cast<std::size_t>(i)].x_m);
+        s.pos_y_m = static_cast<float>(world_.ugvs()[static_cast<std::size_t>(i)].y_m);
+        s.tick_echo = echo;
+        send(s, static_cast<std::uint8_t>(i), ugv_state_tx_[static_cast<std::size_t>(i)]);
+    }
+    if (phase(tick) != 0) return;  // sensing is the coverage phase's
+    sightings_.clear();
+    world_.sense(tick, kObstacleRefreshTicks, sightings_);
+    for (const Sighting& s : sightings_) {
+        const auto u = static_cast<std::uint8_t>(s.uav);
+        const std::size_t us = static_cast<std::size_t>(s.uav);
+        if (!s.obstacle) {
+            const SignalSpec& sig = world_.signals()[static_cast<std::size_t>(s.index)];
+            can::SimSignalSense m;
+            m.signal_index = static_cast<std::uint8_t>(s.index);
+            m.pos_x_m = static_cast<float>(sig.x_m);
+            m.pos_y_m = static_cast<float>(sig.y_m);
+            m.sigma_m = static_cast<float>(sig.sigma_m);
+            send(m, u, signal_tx_[us]);
+        } else {
+            const ObstacleSpec& o = world_.obstacles()[static_cast<std::size_t>(s.index)];
+            can::SimObstacleSense m;
+            m.obstacle_index = static_cast<std::uint8_t>(s.index);
+            m.pos_x_m = static_cast<float>(o.x_m);
+            m.pos_y_m = static_cast<float>(o.y_m);
+            m.radius_m = static_cast<float>(o.radius_m);
+            send(m, u, obstacle_tx_[us]);
+            can::SimObstacleMotion mo;
+            mo.obstacle_index = m.obstacle_index;
+            mo.vel_x_mps = static_cast<float>(o.vel_x_mps);
+            mo.vel_y_mps = static_cast<float>(o.vel_y_mps);
+            send(mo, u, motion_tx_[us]);
+        }
+    }
+}
+
+void SimCore::send_sync(int tick) {
+    can::SimSync s;
+    s.tick = static_cast<std::uint32_t>(tick);
+    s.tick_period_ms = static_cast<std::uint16_t>(scenario_.tick_period_ms);
+    s.phase = phase(tick);
+    send(s, 0, sync_tx_);
+}
+
+void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
+    if (bus_log_ != nullptr) bus_log_->record(t, f);
+    const auto echo_ok = [this](std::uint8_t echo, std::vector<int>& answered, std::size_t i) {
+        if (echo == static_cast<std::uint8_t>(current_tick_ & 0xFF)) {
+            answered[i] = current_tick_;
+        } else {
+            ++counters_.late_frames;
+        }
+    };
+    if (uav_setpoint_in_.owns(f)) {
+        const auto i = static_cast<std::uint8_t>(f.id - can::UavSetpoint::kBaseId);
+        if (uav_setpoint_in_.offer(f, rejects_) == CodecStatus::Ok && i < scenario_.uavs) {
+            echo_ok(uav_setpoint_in_.latest(i).tick_echo, uav_answered_, i);
+        }
+    } else if (ugv_setpoint_in_.owns(f)) {
+        const auto i = static_cast<std::uint8_t>(f.id - can::UgvSetpoint::kBaseId);
+        if (ugv_setpoint_in_.offer(f, rejects_) == CodecStatus::Ok && i < scenario_.ugvs) {
+            echo_ok(ugv_setpoint_in_.latest(i).tick_echo, ugv_answered_, i);
+        }
+    } else if (centroid_in_.owns(f)) {
+        centroid_in_.offer(f, rejects_);
+    } else if (handoff_in_.owns(f)) {
+        const auto i = static_cast<std::uint8_t>(f.id - can::UavHandoff::kBaseId);
+        if (handoff_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        const can::UavHandoff& h = handoff_in_.latest(i);
+        if (h.ugv_index < scenario_.ugvs) {
+            ugv_has_target_[h.ugv_index] = true;
+            ugv_target_x_[h.ugv_index] = h.target_x_m;
+            ugv_target_y_[h.ugv_index] = h.target_y_m;
+        }
+    } else if (ugv_status_in_.owns(f)) {
+        ugv_status_in_.offer(f, rejects_);
+    } else if (robustness_in_.owns(f) || verdict_in_.owns(f)) {
+        record_monitor_frame(f);
+    }
+    // Everything else on the bus (detections, statuses, advice) is for the nodes.
+}
+
+void SimCore::record_monitor_frame(const hal::CanFrame& f) {
+    static const char* const kNames[] = {"phi1", "phi2", "phi3", "phi4", "phi2_alg1", "phi4_stay", "ugv_separation"};
+    const auto name = [](std::uint8_t k) { return k < 7 ? kNames[k] : "formula"; };
+    if (robustness_in_.owns(f)) {
+        if (robustness_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
+        const can::MonRobustness& m = robustness_in_.latest(0);
+        traces_->robustness(time_s(current_tick_), name(m.formula), m.agent == 63 ? -1 : m.agent,
+                            unbounded(m.rob_lower_m), unbounded(m.rob_upper_m), verdict_name(m.verdict));
+    } else {
+        if (verdict_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
+        const can::MonVerdict& m = verdict_in_.latest(0);
+        traces_->report(name(m.formula), unbounded(m.robustness_m), verdict_name(m.verdict),
+                        m.agent == 63 ? -1 : m.agent, m.decided_at_s);
+    }
+}
+
+bool SimCore::outputs_complete(int tick) const {
+    if (phase(tick) == 2) return true;
+    for (int i = 0; i < scenario_.uavs; ++i) {
+        if (!uav_lost(i) && uav_answered_[static_cast<std::size_t>(i)] != tick) return false;
+    }
+    for (int i = 0; i < scenario_.ugvs; ++i) {
+        if (!ugv_lost(i) && ugv_answered_[static_cast<std::size_t>(i)] != tick) return false;
+    }
+    return true;
+}
+
+void SimCore::finish_tick(int tick) {
+    const double t = time_s(tick);
+    const bool expect = phase(tick) != 2;
+    const auto settle = [&](std::vector<int>& answered, std::vector<int>& missed, std::size_t i) {
+        const bool ok = answered[i] == tick;
+        if (ok) {
+            missed[i] = 0;
+        } else if (expect) {
+            ++counters_.missing_frames;
+            if (++missed[i] == kDeadAfterMisses) ++counters_.nodes_lost_total;
+        }
+        return ok;
+    };
+    counters_.dead_nodes = 0;
+    for (int i = 0; i < scenario_.uavs; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const auto id = static_cast<std::uint8_t>(i);
+        if (settle(uav_answered_, uav_missed_, k)) {
+            world_.command_uav(i, uav_setpoint_in_.latest(id).vel_x_mps, uav_setpoint_in_.latest(id).vel_y_mps);
+        } else {
+            world_.command_uav(i, 0.0, 0.0);  // no command this tick: stop
+        }
+        counters_.dead_nodes += uav_lost(i) ? 1u : 0u;
+        if (traces_ != nullptr && phase(tick) == 0) {
+            const Body& b = world_.uavs()[k];
+            const can::UavCentroid& c = centroid_in_.latest(id);
+            const bool fresh = centroid_in_.has(id) && c.tick_echo == static_cast<std::uint8_t>(tick & 0xFF);
+            traces_->uav(t, i, b.x_m, b.y_m, fresh ? c.centroid_x_m : NAN, fresh ? c.centroid_y_m : NAN,
+                         fresh ? c.mass_log10 : NAN);
+        }
+    }
+    for (int i = 0; i < scenario_.ugvs; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const auto id = static_cast<std::uint8_t>(i);
+        if (settle(ugv_answered_, ugv_missed_, k)) {
+            world_.command_ugv(i, ugv_setpoint_in_.latest(id).vel_x_mps, ugv_setpoint_in_.latest(id).vel_y_mps);
+        } else {
+            world_.command_ugv(i, 0.0, 0.0);
+        }
+        counters_.dead_nodes += ugv_lost(i) ? 1u : 0u;
+        if (traces_ != nullptr) {
+            const Body& b = world_.ugvs()[k];
+            const can::UgvStatus& s = ugv_status_in_.latest(id);
+            traces_->ugv(t, i, b.x_m, b.y_m, ugv_has_target_[k], ugv_target_x_[k], ugv_target_y_[k], s.slack,
+                         s.qp_status, s.flags);
+        }
+    }
+    if (tick % 10 == 0) {
+        can::SimStatus st;
+        st.missing_frames = static_cast<std::uint16_t>(counters_.missing_frames > 65535 ? 65535 : counters_.missing_frames);
+        st.dead_nodes = static_cast<std::uint8_t>(counters_.dead_nodes > 63 ? 63 : counters_.dead_nodes);
+        send(st, 0, status_tx_);
+    }
+    world_.advance(scenario_.tick_period_ms / 1000.0);
+}
+
+}  // namespace fleet::sim

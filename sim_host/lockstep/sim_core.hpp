@@ -1,0 +1,94 @@
+#pragma once
+// The simulator as a CAN node and time master (DESIGN §6), independent of transport.
+// One lockstep tick k:
+//   send_inputs(k)   UAV/UGV states (TickEcho k) and the UAVs' new sightings;
+//   (the driver makes sure they are on the bus)
+//   send_sync(k)     SIM_Sync(k): closes the tick's input window, nodes compute;
+//   on_frame(...)    the nodes' answers: setpoints, centroids, handoffs, statuses,
+//                    monitor frames - until outputs_complete(k) or the driver's timeout;
+//   finish_tick(k)   applies the setpoints (none: the vehicle stops), integrates one
+//                    tick, writes the traces.
+// A node that misses kDeadAfterMisses ticks in a row is declared lost: the time master
+// stops waiting for it and its vehicle stays stopped until it answers again.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/e2e.hpp"
+#include "core/inbox.hpp"
+#include "fleet_can/codecs.hpp"
+#include "hal/can_port.hpp"
+#include "scenario/scenario.hpp"
+#include "trace/trace_writer.hpp"
+#include "world/world.hpp"
+
+namespace fleet::sim {
+
+struct SimCounters {
+    std::uint64_t frames_sent = 0;
+    std::uint64_t send_failures = 0;     ///< port refused or value not encodable
+    std::uint64_t missing_frames = 0;    ///< expected setpoints not received by the deadline
+    std::uint64_t late_frames = 0;       ///< setpoints for an earlier tick
+    std::uint32_t dead_nodes = 0;        ///< nodes currently declared lost
+    std::uint32_t nodes_lost_total = 0;  ///< declarations of loss so far
+};
+
+class SimCore {
+public:
+    static constexpr int kDeadAfterMisses = 5;
+    static constexpr int kObstacleRefreshTicks = 10;
+
+    /// traces and bus_log may be null. The port must accept every frame (no filters).
+    SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* traces, BusLog* bus_log);
+
+    int ticks_total() const { return scenario_.ticks_to_tf() + 1; }  ///< the last SYNC says "ended"
+    std::uint8_t phase(int tick) const;
+    double time_s(int tick) const { return tick * scenario_.tick_period_ms / 1000.0; }
+
+    void send_inputs(int tick);
+    void send_sync(int tick);
+    void on_frame(const hal::CanFrame& frame, hal::TimeNs t);
+    bool outputs_complete(int tick) const;
+    void finish_tick(int tick);
+
+    const World& world() const { return world_; }
+    const SimCounters& counters() const { return counters_; }
+    const core::RejectCounters& rejects() const { return rejects_; }
+    bool uav_lost(int i) const { return uav_missed_[static_cast<std::size_t>(i)] >= kDeadAfterMisses; }
+    bool ugv_lost(int i) const { return ugv_missed_[static_cast<std::size_t>(i)] >= kDeadAfterMisses; }
+
+private:
+    template <class Msg>
+    void send(Msg& msg, std::uint8_t instance, core::AliveCounterTx& counter);
+    void record_monitor_frame(const hal::CanFrame& frame);
+
+    Scenario scenario_;
+    hal::CanPort& port_;
+    TraceWriter* traces_;
+    BusLog* bus_log_;
+    World world_;
+    hal::TimeNs now_ns_ = 0;
+
+    core::AliveCounterTx sync_tx_;
+    std::vector<core::AliveCounterTx> uav_state_tx_, ugv_state_tx_, signal_tx_, obstacle_tx_, motion_tx_;
+    core::AliveCounterTx status_tx_;
+
+    core::Inbox<can::UavSetpoint> uav_setpoint_in_;
+    core::Inbox<can::UgvSetpoint> ugv_setpoint_in_;
+    core::Inbox<can::UavCentroid> centroid_in_;
+    core::Inbox<can::UavHandoff> handoff_in_;
+    core::Inbox<can::UgvStatus> ugv_status_in_;
+    core::Inbox<can::MonRobustness> robustness_in_;
+    core::Inbox<can::MonVerdict> verdict_in_;
+    core::RejectCounters rejects_;
+
+    std::vector<int> uav_answered_, ugv_answered_;  ///< tick of the last setpoint heard, -1 none
+    std::vector<int> uav_missed_, ugv_missed_;      ///< consecutive ticks without a setpoint
+    std::vector<bool> ugv_has_target_;
+    std::vector<double> ugv_target_x_, ugv_target_y_;
+    std::vector<Sighting> sightings_;
+    int current_tick_ = 0;
+    SimCounters counters_;
+};
+
+}  // namespace fleet::sim

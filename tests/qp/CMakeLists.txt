@@ -1,0 +1,20 @@
+# Dense QP solver (firmware/planner/qp/) against an independent double-precision reference:
+# exhaustive active-set enumeration and a scale-aware KKT checker (qp_reference.hpp).
+# The reference is compiled optimised even in the debug build (still under the sanitizers),
+# because the property test enumerates every active set of thousands of instances.
+add_library(fleet_qp_reference STATIC qp_reference.cpp)
+target_include_directories(fleet_qp_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(fleet_qp_reference PRIVATE -O2 -Wall -Wextra -Wconversion -Wshadow)
+
+# The reference on its own: hand-solved problems, its KKT residuals, a second method.
+fleet_add_cpputest(test_qp_reference LABEL qp
+    SOURCES test_qp_reference.cpp
+    LIBS fleet_qp_reference fleet_firmware)
+target_compile_options(test_qp_reference PRIVATE -O1 -Wall -Wextra -Wshadow)
+
+# The solver: >= 10 000 seeded random QPs, degenerate and invalid inputs, warm start,
+# allocations, the UGV-shaped problem.
+fleet_add_cpputest(test_qp LABEL qp
+    SOURCES test_qp_random.cpp test_qp_degenerate.cpp test_qp_ugv.cpp
+    LIBS fleet_qp_reference fleet_firmware)
+target_compile_options(test_qp PRIVATE -O1 -Wall -Wextra -Wshadow)
