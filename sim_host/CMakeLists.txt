@@ -5,16 +5,22 @@ target_include_directories(fleet_candump PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fleet_candump PUBLIC fleet_hal)
 
 find_package(nlohmann_json 3 REQUIRED)
-add_library(fleet_sim STATIC
+add_library(fleet_sim_core STATIC
     scenario/scenario.cpp
     scenario/scenario_summary.cpp
     world/world.cpp
     trace/trace_writer.cpp
     lockstep/sim_core.cpp
     inproc/inproc_mission.cpp)
-target_include_directories(fleet_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fleet_sim PUBLIC fleet_firmware fleet_candump fleet_hal_loopback nlohmann_json::nlohmann_json)
-target_compile_options(fleet_sim PRIVATE -Wall -Wextra -Wshadow)
+target_include_directories(fleet_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fleet_sim_core PUBLIC fleet_firmware fleet_candump fleet_hal_loopback nlohmann_json::nlohmann_json)
+target_compile_options(fleet_sim_core PRIVATE -Wall -Wextra -Wshadow)
 
 add_executable(fleet_mission_inproc apps/fleet_mission_inproc.cpp)
-target_link_libraries(fleet_mission_inproc PRIVATE fleet_sim)
+target_link_libraries(fleet_mission_inproc PRIVATE fleet_sim_core)
+
+# The multi-process mission over SocketCAN: the simulator and one process per node.
+add_executable(fleet_sim apps/fleet_sim.cpp)
+target_link_libraries(fleet_sim PRIVATE fleet_sim_core fleet_hal_linux)
+add_executable(fleet_node apps/fleet_node.cpp)
+target_link_libraries(fleet_node PRIVATE fleet_sim_core fleet_hal_linux)

@@ -96,15 +96,21 @@ void UavNode<N>::on_sync(const can::SimSync& sync) {
     const hal::TimeNs start = cpu_clock_.now_ns();
     tick_ = sync.tick;
     tick_period_s_ = static_cast<float>(sync.tick_period_ms) * 1e-3f;
+    have_command_ = false;
     if (sync.phase == 0) {
+        have_command_ = states_in_.has(config_.uav_index);
         coverage_step(sync);
     } else if (sync.phase == 1) {
         if (!handed_off_) send_handoff(sync);
         hold_step(sync);
+        have_command_ = true;
     }
-    if (config_.status_period_ticks != 0 && sync.tick % config_.status_period_ticks == 0) send_status();
     ++counters_.steps;
     step_stats_.record(start, cpu_clock_.now_ns(), start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
+    if (config_.status_period_ticks != 0 && sync.tick % config_.status_period_ticks == 0) send_status();
+    // The setpoint is the tick's last frame: once the time master has it, every other
+    // frame this node sent for the tick is on the bus (lockstep, DESIGN §6).
+    if (have_command_) send(command_, setpoint_tx_);
 }
 
 template <int N>
@@ -124,12 +130,8 @@ void UavNode<N>::coverage_step(const can::SimSync& sync) {
     controller_.update_signals(signals_);
     last_output_ = controller_.step(self, own.pos_x_m, own.pos_y_m, heard_, n);
 
-    can::UavSetpoint sp;
-    sp.vel_x_mps = last_output_.vel_x_mps;
-    sp.vel_y_mps = last_output_.vel_y_mps;
-    sp.tick_echo = static_cast<std::uint8_t>(sync.tick & 0xFFu);
-    send(sp, setpoint_tx_);
-
+    const auto echo = static_cast<std::uint8_t>(sync.tick & 0xFFu);
+    send_detections();
     can::UavCentroid c;
     c.centroid_x_m = last_output_.moments.centroid_x_m;
     c.centroid_y_m = last_output_.moments.centroid_y_m;
@@ -137,16 +139,17 @@ void UavNode<N>::coverage_step(const can::SimSync& sync) {
     const float mass = last_output_.moments.mass;
     const float log_mass = mass > 1e-38f ? std::log10(mass) : -40.0f;
     c.mass_log10 = log_mass < -40.0f ? -40.0f : (log_mass > 0.95f ? 0.95f : log_mass);
-    c.tick_echo = sp.tick_echo;
+    c.tick_echo = echo;
     send(c, centroid_tx_);
-    send_detections();
+    command_.vel_x_mps = last_output_.vel_x_mps;
+    command_.vel_y_mps = last_output_.vel_y_mps;
+    command_.tick_echo = echo;
 }
 
 template <int N>
 void UavNode<N>::hold_step(const can::SimSync& sync) {
-    can::UavSetpoint sp;  // x* reached and handed off: hover there
-    sp.tick_echo = static_cast<std::uint8_t>(sync.tick & 0xFFu);
-    send(sp, setpoint_tx_);
+    command_ = can::UavSetpoint{};  // x* reached and handed off: hover there
+    command_.tick_echo = static_cast<std::uint8_t>(sync.tick & 0xFFu);
 }
 
 template <int N>

@@ -8,9 +8,9 @@
 // The time master sends SYNC(k) after the tick's states and sensing frames are on the
 // bus, so SYNC closes the tick's input window (it has the highest priority, so it is
 // never delayed by other traffic once sent). On each SYNC (phase coverage) the node runs
-// one coverage step on what it holds and sends UAV_Setpoint and UAV_Centroid, plus up to kMaxDetectionsPerTick detections
-// it made itself. On the first SYNC of the planning phase (t >= t_c) it sends the
-// handoff: UAV_Handoff (target x* = its ground position, for UGV i) followed by every
+// one coverage step on what it holds and sends up to kMaxDetectionsPerTick detections it
+// made itself, UAV_Centroid, and - always last - UAV_Setpoint. On the first SYNC of the
+// planning phase (t >= t_c) it sends the handoff: UAV_Handoff (target x* = its ground position, for UGV i) followed by every
 // obstacle it knows (UAV_ObstacleDet + UAV_ObstacleMotion, positions extrapolated to
 // t_c), and from then on holds position. UAV_Status goes out every status_period_ticks.
 // Every rejected frame is counted by reason; the node never sends a NaN or an
@@ -119,6 +119,8 @@ private:
     std::uint32_t tick_ = 0;
     float tick_period_s_ = 0.1f;
     bool handed_off_ = false;
+    can::UavSetpoint command_;  ///< this tick's setpoint, sent last
+    bool have_command_ = false;
     coverage::Neighbour heard_[can::UavState::kInstances] = {};
 };
 

@@ -70,13 +70,6 @@ void UgvNode::on_sync(const can::SimSync& sync) {
         last_output_.qp_status = planner::qp::QpStatus::InvalidInput;
         planner_.reset();
     }
-    if (sync.phase <= 1) {
-        can::UgvSetpoint sp;
-        sp.vel_x_mps = last_output_.vel_x_mps;
-        sp.vel_y_mps = last_output_.vel_y_mps;
-        sp.tick_echo = static_cast<std::uint8_t>(sync.tick & 0xFFu);
-        send(sp, setpoint_tx_);
-    }
     ++counters_.steps;
     const hal::TimeNs end = cpu_clock_.now_ns();
     step_stats_.record(start, end, start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
@@ -93,6 +86,15 @@ void UgvNode::on_sync(const can::SimSync& sync) {
     st.flags = flags;
     st.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, 65535u));
     send(st, status_tx_);
+    if (sync.phase <= 1) {
+        // The setpoint is the tick's last frame: once the time master has it, the status is
+        // on the bus too (lockstep, DESIGN §6).
+        can::UgvSetpoint sp;
+        sp.vel_x_mps = last_output_.vel_x_mps;
+        sp.vel_y_mps = last_output_.vel_y_mps;
+        sp.tick_echo = static_cast<std::uint8_t>(sync.tick & 0xFFu);
+        send(sp, setpoint_tx_);
+    }
 }
 
 void UgvNode::plan(const can::SimSync& sync) {

@@ -223,7 +223,7 @@ void SimCore::finish_tick(int tick) {
             world_.command_ugv(i, 0.0, 0.0);
         }
         counters_.dead_nodes += ugv_lost(i) ? 1u : 0u;
-        if (traces_ != nullptr) {
+        if (traces_ != nullptr && expect) {  // the traces end at t_f
             const Body& b = world_.ugvs()[k];
             const can::UgvStatus& s = ugv_status_in_.latest(id);
             traces_->ugv(t, i, b.x_m, b.y_m, ugv_has_target_[k], ugv_target_x_[k], ugv_target_y_[k], s.slack,

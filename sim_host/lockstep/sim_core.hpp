@@ -41,7 +41,8 @@ public:
     /// traces and bus_log may be null. The port must accept every frame (no filters).
     SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* traces, BusLog* bus_log);
 
-    int ticks_total() const { return scenario_.ticks_to_tf() + 1; }  ///< the last SYNC says "ended"
+    /// Coverage [0, t_c), planning [t_c, t_f], then one SYNC that says "ended".
+    int ticks_total() const { return scenario_.ticks_to_tf() + 2; }
     std::uint8_t phase(int tick) const;
     double time_s(int tick) const { return tick * scenario_.tick_period_ms / 1000.0; }
 

@@ -1,0 +1,93 @@
+// fleet_node --scenario FILE --role uav|ugv --index I [--iface vcan0] [--ready-file PATH]
+// One vehicle's firmware node as its own process on a SocketCAN bus: frames in, step on
+// SYNC, frames out; exits after the SYNC that ends the mission. PATH is created once
+// the node listens, so a launcher can start the time master only then.
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "apps/cli_args.hpp"
+#include "apps/node_params.hpp"
+#include "hal/linux/posix_clock.hpp"
+#include "hal/linux/socketcan_port.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+bool is_final_sync(const hal::CanFrame& f) {
+    fleet::can::SimSync s;
+    std::uint8_t inst = 0;
+    return fleet::can::decode(f, s, inst) == fleet::can::CodecStatus::Ok && s.phase == 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace fleet;
+    const sim::CliArgs args(argc, argv);
+    const std::string role = args.get("--role"), scenario_path = args.get("--scenario");
+    const long index = args.number("--index", -1);
+    sim::Scenario s;
+    std::string error;
+    if (scenario_path.empty() || (role != "uav" && role != "ugv") || index < 0) {
+        std::fprintf(stderr, "usage: fleet_node --scenario FILE --role uav|ugv --index I [--iface vcan0]\n");
+        return 2;
+    }
+    if (!sim::load_scenario(scenario_path, s, error)) {
+        std::fprintf(stderr, "fleet_node: %s\n", error.c_str());
+        return 2;
+    }
+    if (index >= (role == "uav" ? s.uavs : s.ugvs)) {
+        std::fprintf(stderr, "fleet_node: %s %ld is not in the scenario's fleet\n", role.c_str(), index);
+        return 2;
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    hal::lnx::PosixClock clock;
+    hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
+    port.set_receive_buffer_bytes(4u << 20);
+    const auto i = static_cast<std::uint8_t>(index);
+    std::unique_ptr<nodes::UavNode<100>> uav;
+    std::unique_ptr<nodes::UgvNode> ugv;
+    if (role == "uav") {
+        hal::CanFilter f[nodes::UavNode<100>::kFilterCount];
+        nodes::UavNode<100>::acceptance_filters(i, f);
+        port.set_filters(f, nodes::UavNode<100>::kFilterCount);
+        uav = std::make_unique<nodes::UavNode<100>>(sim::uav_config(s, index), port, clock);
+    } else {
+        hal::CanFilter f[nodes::UgvNode::kFilterCount];
+        nodes::UgvNode::acceptance_filters(i, f);
+        port.set_filters(f, nodes::UgvNode::kFilterCount);
+        ugv = std::make_unique<nodes::UgvNode>(sim::ugv_config(s, index), port, clock);
+    }
+    if (!port.open()) {
+        std::fprintf(stderr, "fleet_node %s %ld: %s\n", role.c_str(), index, port.last_error());
+        return 2;
+    }
+    const std::string ready = args.get("--ready-file");
+    if (!ready.empty()) {
+        std::FILE* r = std::fopen(ready.c_str(), "w");
+        if (r != nullptr) std::fclose(r);
+    }
+    const hal::TimeNs idle_limit = 60 * hal::kNsPerS;  // no SYNC for a minute: the time master is gone
+    hal::CanFrame f;
+    bool ended = false;
+    while (!g_stop && !ended) {
+        const hal::CanStatus st = port.receive_until(f, clock.now_ns() + idle_limit);
+        if (st == hal::CanStatus::Timeout) {
+            std::fprintf(stderr, "fleet_node %s %ld: no frame for 60 s, giving up\n", role.c_str(), index);
+            return 3;
+        }
+        if (st != hal::CanStatus::Ok) continue;
+        if (uav) uav->on_frame(f);
+        if (ugv) ugv->on_frame(f);
+        ended = is_final_sync(f);
+    }
+    const core::StepStats& stats = uav ? uav->step_stats() : ugv->step_stats();
+    const std::uint32_t rejects = uav ? uav->rejects().total() : ugv->rejects().total();
+    std::printf("fleet_node %s %ld: %u steps, mean %.1f us, max %.1f us, %u overruns, %u rejected frames\n",
+                role.c_str(), index, stats.count(), static_cast<double>(stats.mean_ns()) / 1e3,
+                static_cast<double>(stats.max_ns()) / 1e3, stats.overruns(), rejects);
+    return g_stop ? 130 : 0;
+}

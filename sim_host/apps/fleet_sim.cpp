@@ -1,0 +1,76 @@
+// fleet_sim --scenario FILE --out DIR [--iface vcan0]
+// The simulator as its own process on a SocketCAN bus: time master in lockstep with the
+// node processes (fleet_node), traces into DIR (the bus log is candump's).
+#include <csignal>
+#include <cstdio>
+#include <string>
+
+#include "apps/cli_args.hpp"
+#include "hal/linux/posix_clock.hpp"
+#include "hal/linux/socketcan_port.hpp"
+#include "lockstep/sim_core.hpp"
+#include "scenario/scenario_summary.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace fleet::sim;
+    const CliArgs args(argc, argv);
+    const std::string scenario_path = args.get("--scenario"), out_dir = args.get("--out");
+    if (scenario_path.empty() || out_dir.empty()) {
+        std::fprintf(stderr, "usage: fleet_sim --scenario FILE --out DIR [--iface vcan0]\n");
+        return 2;
+    }
+    Scenario s;
+    std::string error;
+    if (!load_scenario(scenario_path, s, error)) {
+        std::fprintf(stderr, "fleet_sim: %s\n", error.c_str());
+        return 2;
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    hal::lnx::PosixClock clock;
+    hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
+    port.set_receive_buffer_bytes(32u << 20);
+    if (!port.open()) {
+        std::fprintf(stderr, "fleet_sim: %s\n", port.last_error());
+        return 2;
+    }
+    TraceWriter traces;
+    if (!traces.open(out_dir, error) || !write_scenario_summary(s, out_dir, error)) {
+        std::fprintf(stderr, "fleet_sim: %s\n", error.c_str());
+        return 2;
+    }
+    SimCore core(s, port, &traces, nullptr);
+    const hal::TimeNs timeout = static_cast<hal::TimeNs>(s.node_timeout_ms) * hal::kNsPerMs;
+    const int ticks = core.ticks_total();
+    hal::CanFrame f;
+    for (int tick = 0; tick < ticks && !g_stop; ++tick) {
+        core.send_inputs(tick);  // one socket: vcan delivers them before the SYNC below
+        core.send_sync(tick);
+        const hal::TimeNs deadline = clock.now_ns() + timeout;
+        while (!core.outputs_complete(tick) && !g_stop) {
+            const hal::CanStatus st = port.receive_until(f, deadline);
+            if (st == hal::CanStatus::Timeout) break;
+            if (st == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
+        }
+        core.finish_tick(tick);
+        if (tick % 100 == 0 || tick + 1 == ticks) {
+            std::fprintf(stderr, "fleet_sim: t = %5.1f s (%s), %llu frames missing, %u nodes lost\n", core.time_s(tick),
+                         core.phase(tick) == 0 ? "coverage" : (core.phase(tick) == 1 ? "planning" : "ended"),
+                         static_cast<unsigned long long>(core.counters().missing_frames), core.counters().dead_nodes);
+        }
+    }
+    // The monitor's final report answers the last SYNC.
+    const hal::TimeNs end = clock.now_ns() + 1000 * hal::kNsPerMs;
+    while (!g_stop && port.receive_until(f, end) == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
+    traces.flush();
+    const SimCounters& c = core.counters();
+    std::printf("fleet_sim: %d ticks, %llu frames sent, %llu missing, %u nodes lost, %u rejected frames\n", ticks,
+                static_cast<unsigned long long>(c.frames_sent), static_cast<unsigned long long>(c.missing_frames),
+                c.nodes_lost_total, core.rejects().total());
+    return g_stop ? 130 : 0;
+}

@@ -1,0 +1,18 @@
+# Whole missions: in one process over the loopback bus (here), and over a real vcan with
+# one process per node (run_vcan_mission.sh, from the host-release build).
+fleet_add_cpputest(test_mission_inproc LABEL mission
+    SOURCES test_mission_inproc.cpp
+    LIBS fleet_sim_core)
+target_compile_definitions(test_mission_inproc PRIVATE
+    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+
+if(FLEET_VCAN_TESTS)
+    foreach(check determinism node-killed)
+        add_test(NAME mission_vcan_${check}
+            COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan --
+                ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan_mission.sh ${check} $<TARGET_FILE_DIR:fleet_sim>
+                ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/vcan_${check})
+        set_tests_properties(mission_vcan_${check} PROPERTIES LABELS "mission;vcan" TIMEOUT 900)
+    endforeach()
+endif()

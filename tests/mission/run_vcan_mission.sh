@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The multi-process mission over a real vcan (run under tools/vcan), checked:
+#   run_vcan_mission.sh determinism BIN_DIR SCENARIO WORK
+#       the small scenario over vcan (one process per node) and in one process over the
+#       loopback bus give byte-identical UAV and UGV traces; every UGV reaches its target;
+#       the candump log decodes with canmatrix with no CRC error.
+#   run_vcan_mission.sh node-killed BIN_DIR SCENARIO WORK
+#       UAV node 1 is killed 3 s in: the simulator counts its missing frames, declares it
+#       lost, stops its vehicle, and the run still ends and writes every output.
+set -uo pipefail
+mode=$1 bin=$2 scenario=$3 work=$4
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(cd "$here/../.." && pwd)
+rm -rf "$work"
+mkdir -p "$work"
+
+case "$mode" in
+determinism)
+    "$root/tools/mission_on_bus" "$bin" "$scenario" "$work/vcan" || exit 1
+    "$bin/fleet_mission_inproc" --scenario "$scenario" --out "$work/inproc" || exit 1
+    for f in uav_trace.csv ugv_trace.csv; do
+        if ! cmp "$work/vcan/$f" "$work/inproc/$f"; then
+            echo "FAIL: $f differs between vcan and loopback"
+            exit 1
+        fi
+        echo "determinism: $f identical over vcan and loopback ($(wc -l < "$work/vcan/$f") lines)"
+    done
+    /usr/bin/python3 - "$work/vcan" <<'PY' || exit 1
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/ugv_trace.csv")))
+last = {}
+for r in rows:
+    last[r["ugv"]] = r
+bad = [u for u, r in last.items()
+       if not r["target_x_m"] or math.hypot(float(r["x_m"]) - float(r["target_x_m"]),
+                                            float(r["y_m"]) - float(r["target_y_m"])) > 0.15]
+print(f"mission: {len(last) - len(bad)} of {len(last)} UGVs within epsilon of their targets at t_f")
+sys.exit(1 if bad else 0)
+PY
+    crc_bad=$(/usr/bin/python3 "$root/tools/dbc/candump_decode.py" "$work/vcan/bus.log" | grep -c "CRC-BAD\| ?? " || true)
+    echo "bus log: $(wc -l < "$work/vcan/bus.log") frames decoded with canmatrix, $crc_bad bad"
+    [ "$crc_bad" -eq 0 ]
+    ;;
+node-killed)
+    "$root/tools/mission_on_bus" "$bin" "$scenario" "$work/vcan" vcan0 --kill-uav 1 --at-s 3 > "$work/sim.out" 2>&1
+    rc=$?
+    cat "$work/sim.out"
+    [ $rc -eq 0 ] || { echo "FAIL: the run did not end cleanly ($rc)"; exit 1; }
+    grep -q "1 nodes lost" "$work/sim.out" || { echo "FAIL: the lost node was not reported"; exit 1; }
+    for f in uav_trace.csv ugv_trace.csv bus.log scenario.json; do
+        [ -s "$work/vcan/$f" ] || { echo "FAIL: $f missing"; exit 1; }
+    done
+    echo "node-killed: detected, run ended, every output written"
+    ;;
+*) echo "usage: run_vcan_mission.sh determinism|node-killed BIN_DIR SCENARIO WORK"; exit 2 ;;
+esac
