@@ -15,8 +15,17 @@ add_library(fleet_firmware STATIC
     coverage/voronoi_cell.cpp
     coverage/cell_moments.cpp
     coverage/coverage_controller.cpp
+    monitor/location.cpp
+    monitor/snapshot.cpp
+    monitor/spatial_index.cpp
+    monitor/lexer.cpp
+    monitor/spec_parser.cpp
+    monitor/expr_eval.cpp
+    monitor/instant_eval.cpp
+    monitor/engine.cpp
     nodes/uav_node.cpp
     nodes/ugv_node.cpp
+    nodes/monitor_node.cpp
     planner/planner_params.cpp
     planner/composite_barrier.cpp
     planner/ugv_planner.cpp)

@@ -8,6 +8,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(fleet_sim_core STATIC
     scenario/scenario.cpp
     scenario/scenario_summary.cpp
+    scenario/mission_spec.cpp
     world/world.cpp
     trace/trace_writer.cpp
     lockstep/sim_core.cpp
@@ -15,6 +16,7 @@ add_library(fleet_sim_core STATIC
 target_include_directories(fleet_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fleet_sim_core PUBLIC fleet_firmware fleet_candump fleet_hal_loopback nlohmann_json::nlohmann_json)
 target_compile_options(fleet_sim_core PRIVATE -Wall -Wextra -Wshadow)
+target_compile_definitions(fleet_sim_core PUBLIC FLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(fleet_mission_inproc apps/fleet_mission_inproc.cpp)
 target_link_libraries(fleet_mission_inproc PRIVATE fleet_sim_core)
@@ -24,3 +26,5 @@ add_executable(fleet_sim apps/fleet_sim.cpp)
 target_link_libraries(fleet_sim PRIVATE fleet_sim_core fleet_hal_linux)
 add_executable(fleet_node apps/fleet_node.cpp)
 target_link_libraries(fleet_node PRIVATE fleet_sim_core fleet_hal_linux)
+add_executable(fleet_monitor apps/fleet_monitor.cpp)
+target_link_libraries(fleet_monitor PRIVATE fleet_sim_core fleet_hal_linux)

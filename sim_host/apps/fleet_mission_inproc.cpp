@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "inproc/inproc_mission.hpp"
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     if (seed >= 0) s.seed = static_cast<std::uint32_t>(seed);
+    std::error_code ec;
+    if (!out_dir.empty()) std::filesystem::create_directories(out_dir, ec);
     fleet::sim::InProcessOptions opt;
     opt.out_dir = out_dir;
     fleet::sim::InProcessMission mission(s, opt);

@@ -1,14 +1,18 @@
-// fleet_sim --scenario FILE --out DIR [--iface vcan0]
+// fleet_sim --scenario FILE --out DIR [--iface vcan0] [--spec FILE | --no-monitor]
 // The simulator as its own process on a SocketCAN bus: time master in lockstep with the
 // node processes (fleet_node), traces into DIR (the bus log is candump's).
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/cli_args.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "lockstep/sim_core.hpp"
+#include "scenario/mission_spec.hpp"
 #include "scenario/scenario_summary.hpp"
 
 namespace {
@@ -39,12 +43,24 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_sim: %s\n", port.last_error());
         return 2;
     }
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
     TraceWriter traces;
     if (!traces.open(out_dir, error) || !write_scenario_summary(s, out_dir, error)) {
         std::fprintf(stderr, "fleet_sim: %s\n", error.c_str());
         return 2;
     }
     SimCore core(s, port, &traces, nullptr);
+    if (!args.has("--no-monitor")) {  // the monitor's formulas name the robustness rows
+        auto spec = std::make_unique<fleet::monitor::CompiledSpec>();
+        std::vector<std::string> names;
+        const std::string spec_path = args.get("--spec", (std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl").c_str());
+        if (!load_mission_spec(spec_path, s, *spec, names, error)) {
+            std::fprintf(stderr, "fleet_sim: %s\n", error.c_str());
+            return 2;
+        }
+        core.expect_monitor(names);
+    }
     const hal::TimeNs timeout = static_cast<hal::TimeNs>(s.node_timeout_ms) * hal::kNsPerMs;
     const int ticks = core.ticks_total();
     hal::CanFrame f;

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "apps/node_params.hpp"
+#include "scenario/mission_spec.hpp"
 #include "scenario/scenario_summary.hpp"
 
 namespace fleet::sim {
@@ -49,6 +50,10 @@ void InProcessMission::deliver_to_nodes(int tick) {
     for (std::size_t i = 0; i < ugvs_.size(); ++i) {
         while (ugv_ports_[i]->receive(f) == hal::CanStatus::Ok) ugvs_[i]->on_frame(f);
     }
+    if (monitor_) {
+        clock_.advance_by(kStageNs);  // the monitor hears this tick's centroids before its next SYNC
+        while (monitor_port_->receive(f) == hal::CanStatus::Ok) monitor_->on_frame(f);
+    }
 }
 
 bool InProcessMission::run(MissionResult& result, std::string& error) {
@@ -62,6 +67,19 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
         if (!write_scenario_summary(scenario_, options_.out_dir, error)) return false;
     }
     core_ = std::make_unique<SimCore>(scenario_, *sim_port_, traces_.get(), bus_log_.get());
+    if (!options_.spec_path.empty()) {
+        spec_ = std::make_unique<monitor::CompiledSpec>();
+        if (!load_mission_spec(options_.spec_path, scenario_, *spec_, formula_names_, error)) return false;
+        monitor_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);  // hears everything
+        monitor_ = std::make_unique<nodes::MonitorNode>(monitor_config(scenario_), *spec_, *monitor_port_, cpu_clock_);
+        if (monitor_->begin_status() != monitor::EngineStatus::Ok) {
+            error = "monitor: the engine refused the spec (status " +
+                    std::to_string(static_cast<int>(monitor_->begin_status())) + ", needs " +
+                    std::to_string(monitor_->engine().cells_required()) + " cells)";
+            return false;
+        }
+        core_->expect_monitor(formula_names_);
+    }
     const auto wall0 = std::chrono::steady_clock::now();
     const int ticks = core_->ticks_total();
     hal::CanFrame f;

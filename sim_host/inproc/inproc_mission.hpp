@@ -10,6 +10,8 @@
 #include "hal/loopback/loopback_port.hpp"
 #include "hal/loopback/sim_clock.hpp"
 #include "lockstep/sim_core.hpp"
+#include "monitor/compiled_spec.hpp"
+#include "nodes/monitor_node.hpp"
 #include "nodes/uav_node.hpp"
 #include "nodes/ugv_node.hpp"
 #include "scenario/scenario.hpp"
@@ -21,6 +23,7 @@ struct InProcessOptions {
     bool bus_log = true;
     int kill_uav_at_tick = -1;  ///< fault injection: that UAV node stops answering (index kill_uav)
     int kill_uav = 0;
+    std::string spec_path = std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl";  ///< empty: no monitor
 };
 
 struct MissionResult {
@@ -36,7 +39,8 @@ public:
     InProcessMission(const InProcessMission&) = delete;
     InProcessMission& operator=(const InProcessMission&) = delete;
 
-    /// Runs every tick to the end; false with `error` if an output could not be written.
+    /// Runs every tick to the end; false with `error` if the spec does not load or an output
+    /// could not be written.
     bool run(MissionResult& result, std::string& error);
 
 private:
@@ -51,6 +55,10 @@ private:
     std::vector<std::unique_ptr<hal::loopback::LoopbackPort>> uav_ports_, ugv_ports_;
     std::vector<std::unique_ptr<nodes::UavNode<100>>> uavs_;
     std::vector<std::unique_ptr<nodes::UgvNode>> ugvs_;
+    std::unique_ptr<monitor::CompiledSpec> spec_;
+    std::vector<std::string> formula_names_;
+    std::unique_ptr<hal::loopback::LoopbackPort> monitor_port_;
+    std::unique_ptr<nodes::MonitorNode> monitor_;
     std::unique_ptr<TraceWriter> traces_;
     std::unique_ptr<BusLog> bus_log_;
     std::unique_ptr<SimCore> core_;

@@ -152,17 +152,21 @@ void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
         ugv_status_in_.offer(f, rejects_);
     } else if (robustness_in_.owns(f) || verdict_in_.owns(f)) {
         record_monitor_frame(f);
+    } else if (monitor_status_in_.owns(f)) {
+        if (monitor_status_in_.offer(f, rejects_) == CodecStatus::Ok) monitor_answered_ = current_tick_;
     }
     // Everything else on the bus (detections, statuses, advice) is for the nodes.
 }
 
 void SimCore::record_monitor_frame(const hal::CanFrame& f) {
-    static const char* const kNames[] = {"phi1", "phi2", "phi3", "phi4", "phi2_alg1", "phi4_stay", "ugv_separation"};
-    const auto name = [](std::uint8_t k) { return k < 7 ? kNames[k] : "formula"; };
+    const auto name = [this](std::uint8_t k) {
+        return k < formula_names_.size() ? formula_names_[k].c_str() : "formula";
+    };
     if (robustness_in_.owns(f)) {
         if (robustness_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
         const can::MonRobustness& m = robustness_in_.latest(0);
-        traces_->robustness(time_s(current_tick_), name(m.formula), m.agent == 63 ? -1 : m.agent,
+        // The monitor runs one tick behind: after SYNC(k) it reports sample k - 1.
+        traces_->robustness(time_s(current_tick_ - 1), name(m.formula), m.agent == 63 ? -1 : m.agent,
                             unbounded(m.rob_lower_m), unbounded(m.rob_upper_m), verdict_name(m.verdict));
     } else {
         if (verdict_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
@@ -173,6 +177,7 @@ void SimCore::record_monitor_frame(const hal::CanFrame& f) {
 }
 
 bool SimCore::outputs_complete(int tick) const {
+    if (monitor_present_ && !monitor_lost() && monitor_answered_ != tick) return false;
     if (phase(tick) == 2) return true;
     for (int i = 0; i < scenario_.uavs; ++i) {
         if (!uav_lost(i) && uav_answered_[static_cast<std::size_t>(i)] != tick) return false;
@@ -197,6 +202,15 @@ void SimCore::finish_tick(int tick) {
         return ok;
     };
     counters_.dead_nodes = 0;
+    if (monitor_present_) {
+        if (monitor_answered_ == tick) {
+            monitor_missed_ = 0;
+        } else {
+            ++counters_.missing_frames;
+            if (++monitor_missed_ == kDeadAfterMisses) ++counters_.nodes_lost_total;
+        }
+        counters_.dead_nodes += monitor_lost() ? 1u : 0u;
+    }
     for (int i = 0; i < scenario_.uavs; ++i) {
         const auto k = static_cast<std::size_t>(i);
         const auto id = static_cast<std::uint8_t>(i);

@@ -41,6 +41,14 @@ public:
     /// traces and bus_log may be null. The port must accept every frame (no filters).
     SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* traces, BusLog* bus_log);
 
+    /// A monitor node is on the bus, with these formulas (spec order = the CAN Formula
+    /// field): its MON_Status, the last frame of its tick, is waited for like a setpoint.
+    void expect_monitor(const std::vector<std::string>& formula_names) {
+        formula_names_ = formula_names;
+        monitor_present_ = true;
+    }
+    bool monitor_lost() const { return monitor_missed_ >= kDeadAfterMisses; }
+
     /// Coverage [0, t_c), planning [t_c, t_f], then one SYNC that says "ended".
     int ticks_total() const { return scenario_.ticks_to_tf() + 2; }
     std::uint8_t phase(int tick) const;
@@ -81,6 +89,7 @@ private:
     core::Inbox<can::UgvStatus> ugv_status_in_;
     core::Inbox<can::MonRobustness> robustness_in_;
     core::Inbox<can::MonVerdict> verdict_in_;
+    core::Inbox<can::MonStatus> monitor_status_in_;
     core::RejectCounters rejects_;
 
     std::vector<int> uav_answered_, ugv_answered_;  ///< tick of the last setpoint heard, -1 none
@@ -88,6 +97,10 @@ private:
     std::vector<bool> ugv_has_target_;
     std::vector<double> ugv_target_x_, ugv_target_y_;
     std::vector<Sighting> sightings_;
+    std::vector<std::string> formula_names_;
+    bool monitor_present_ = false;
+    int monitor_answered_ = -1;
+    int monitor_missed_ = 0;
     int current_tick_ = 0;
     SimCounters counters_;
 };

@@ -2,11 +2,13 @@
 # The multi-process mission over a real vcan (run under tools/vcan), checked:
 #   run_vcan_mission.sh determinism BIN_DIR SCENARIO WORK
 #       the small scenario over vcan (one process per node) and in one process over the
-#       loopback bus give byte-identical UAV and UGV traces; every UGV reaches its target;
-#       the candump log decodes with canmatrix with no CRC error.
+#       loopback bus give byte-identical traces, robustness and report; the monitor finds
+#       phi1..phi4 satisfied; every UGV reaches its target; the candump log decodes with
+#       canmatrix with no CRC error.
 #   run_vcan_mission.sh node-killed BIN_DIR SCENARIO WORK
 #       UAV node 1 is killed 3 s in: the simulator counts its missing frames, declares it
-#       lost, stops its vehicle, and the run still ends and writes every output.
+#       lost, stops its vehicle; the monitor reports the verdicts as unknown; the run
+#       still ends and writes every output.
 set -uo pipefail
 mode=$1 bin=$2 scenario=$3 work=$4
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -18,7 +20,7 @@ case "$mode" in
 determinism)
     "$root/tools/mission_on_bus" "$bin" "$scenario" "$work/vcan" || exit 1
     "$bin/fleet_mission_inproc" --scenario "$scenario" --out "$work/inproc" || exit 1
-    for f in uav_trace.csv ugv_trace.csv; do
+    for f in uav_trace.csv ugv_trace.csv robustness.csv report.csv; do
         if ! cmp "$work/vcan/$f" "$work/inproc/$f"; then
             echo "FAIL: $f differs between vcan and loopback"
             exit 1
@@ -37,6 +39,10 @@ bad = [u for u, r in last.items()
 print(f"mission: {len(last) - len(bad)} of {len(last)} UGVs within epsilon of their targets at t_f")
 sys.exit(1 if bad else 0)
 PY
+    for phi in phi1 phi2 phi3 phi4; do
+        grep -q "^$phi,.*,satisfied," "$work/vcan/report.csv" || { echo "FAIL: $phi not satisfied"; cat "$work/vcan/report.csv"; exit 1; }
+    done
+    echo "monitor: phi1..phi4 satisfied"
     crc_bad=$(/usr/bin/python3 "$root/tools/dbc/candump_decode.py" "$work/vcan/bus.log" | grep -c "CRC-BAD\| ?? " || true)
     echo "bus log: $(wc -l < "$work/vcan/bus.log") frames decoded with canmatrix, $crc_bad bad"
     [ "$crc_bad" -eq 0 ]
@@ -47,7 +53,8 @@ node-killed)
     cat "$work/sim.out"
     [ $rc -eq 0 ] || { echo "FAIL: the run did not end cleanly ($rc)"; exit 1; }
     grep -q "1 nodes lost" "$work/sim.out" || { echo "FAIL: the lost node was not reported"; exit 1; }
-    for f in uav_trace.csv ugv_trace.csv bus.log scenario.json; do
+    grep -q "^phi2,.*,unknown," "$work/vcan/report.csv" || { echo "FAIL: phi2 not reported unknown"; cat "$work/vcan/report.csv"; exit 1; }
+    for f in uav_trace.csv ugv_trace.csv robustness.csv report.csv bus.log scenario.json; do
         [ -s "$work/vcan/$f" ] || { echo "FAIL: $f missing"; exit 1; }
     done
     echo "node-killed: detected, run ended, every output written"

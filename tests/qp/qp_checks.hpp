@@ -22,7 +22,7 @@ using fleet::planner::qp::QpStatus;
 using fleet::planner::qp::qp_status_name;
 
 constexpr double kKktTol = 1e-5;  ///< every scaled KKT residual
-constexpr double kUTol = 1e-4;    ///< |u - u_ref|_inf / (1 + |u_ref|_inf), or 1e-6 cond(H) when larger
+constexpr double kUTol = 1e-4;    ///< |u - u_ref|_inf / (1 + |u_ref|_inf), see u_tolerance
 constexpr double kObjTol = 1e-5;  ///< |J - J_ref| / objective_scale(u_ref)
 /// check_optimal compares with the enumeration only up to this many active sets (KKT always).
 constexpr std::uint64_t kMaxEnumeration = 20000;
@@ -31,6 +31,14 @@ inline double max_abs(const std::vector<double>& v) {
     double m = 0.0;
     for (double x : v) m = std::max(m, std::fabs(x));
     return m;
+}
+
+/// Scaled u tolerance: kUTol, or when larger 1e-6 cond(H) (about 8 cond(H) float epsilons:
+/// the forward error float arithmetic can promise on an ill-conditioned H) or kKktTol times
+/// the condition number of the active rows (how far the primal tolerance may move u along
+/// nearly parallel active rows). The KKT residuals, a backward error, are the real measure.
+inline double u_tolerance(double cond_h, double cond_rows) {
+    return std::max(std::max(kUTol, 1e-6 * cond_h), kKktTol * cond_rows);
 }
 
 inline double cond_of(const ref::Problem& rp) {
@@ -101,7 +109,7 @@ std::string check_optimal(const QpProblem<N, M>& p, const QpSolution<N, M>& s) {
             double du = 0.0;
             for (int j = 0; j < N; ++j) du = std::max(du, std::fabs(u[static_cast<std::size_t>(j)] - e.u[static_cast<std::size_t>(j)]));
             const double eu = du / (1.0 + max_abs(e.u));
-            const double tol_u = std::max(kUTol, 1e-6 * cond_of(rp));
+            const double tol_u = u_tolerance(cond_of(rp), e.basis_cond);
             const double eJ = std::fabs(ref::objective(rp, u.data()) - e.objective) / ref::objective_scale(rp, e.u.data());
             if (!(eu <= tol_u)) why += format("\n  u differs from the enumeration by %.3g scaled (> %.3g)", eu, tol_u);
             if (!(eJ <= kObjTol)) why += format("\n  objective differs from the enumeration by %.3g scaled", eJ);

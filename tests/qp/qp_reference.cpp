@@ -181,6 +181,10 @@ Solution solve_by_enumeration(const Problem& p) {
                     }
                     if (primal_ok) {
                         const double J = objective(p, u.data());
+                        std::uint32_t set = 0;
+                        for (int r = 0; r < k; ++r) set |= 1u << S[static_cast<std::size_t>(r)];
+                        const double kc = row_condition(p, set);
+                        best.basis_cond = best.candidates == 0 ? kc : std::min(best.basis_cond, kc);
                         ++best.candidates;
                         if (best.status != Status::Optimal || J < best.objective) {
                             best.status = Status::Optimal;
@@ -280,6 +284,30 @@ std::vector<double> unconstrained_minimiser(const Problem& p) {
     forward(L, p.n, u.data());
     backward(L, p.n, u.data());
     return u;
+}
+
+double row_condition(const Problem& p, std::uint32_t set) {
+    std::vector<int> rows;
+    for (int i = 0; i < p.m; ++i)
+        if ((set >> i) & 1u) rows.push_back(i);
+    const int k = static_cast<int>(rows.size());
+    if (k == 0) return 1.0;
+    std::vector<double> G(static_cast<std::size_t>(k * k));
+    std::vector<double> norm(static_cast<std::size_t>(k));
+    for (int r = 0; r < k; ++r) {
+        double s = 0.0;
+        for (int j = 0; j < p.n; ++j) s += p.a(rows[static_cast<std::size_t>(r)], j) * p.a(rows[static_cast<std::size_t>(r)], j);
+        norm[static_cast<std::size_t>(r)] = std::sqrt(s);
+    }
+    for (int r = 0; r < k; ++r)
+        for (int q = 0; q < k; ++q) {
+            double s = 0.0;
+            for (int j = 0; j < p.n; ++j) s += p.a(rows[static_cast<std::size_t>(r)], j) * p.a(rows[static_cast<std::size_t>(q)], j);
+            G[idx(r, q, k)] = s / (norm[static_cast<std::size_t>(r)] * norm[static_cast<std::size_t>(q)]);
+        }
+    double lo = 0.0, hi = 0.0;
+    symmetric_eigen_range(G, k, lo, hi);
+    return lo > 0.0 ? std::sqrt(hi / lo) : std::numeric_limits<double>::infinity();
 }
 
 void symmetric_eigen_range(const std::vector<double>& H, int n, double& lo, double& hi) {

@@ -69,6 +69,9 @@ struct Solution {
     std::uint32_t active_set = 0;    ///< the subset S the optimum was found with (bit i = row i)
     std::uint64_t subsets_tried = 0;  ///< subsets whose KKT system was solved
     int candidates = 0;              ///< KKT points found (all the same u up to tolerance)
+    /// Smallest condition number, over the KKT points found, of their active rows (each row
+    /// normalised; 1 for an empty set): how strongly a small constraint error moves u.
+    double basis_cond = 1.0;
 };
 
 /// Exhaustive active-set enumeration (see above). NotConvex when H is not positive definite.
@@ -99,6 +102,8 @@ double max_violation(const Problem& p, const double* u);
 bool cholesky(const std::vector<double>& H, int n, std::vector<double>& L);
 /// Unconstrained minimiser -H^-1 f (H positive definite).
 std::vector<double> unconstrained_minimiser(const Problem& p);
+/// Condition number of the rows `set` of A, each normalised (1 for an empty set).
+double row_condition(const Problem& p, std::uint32_t set);
 /// Eigenvalue extremes of symmetric H (Jacobi rotations): {min, max}.
 void symmetric_eigen_range(const std::vector<double>& H, int n, double& lo, double& hi);
 

@@ -507,20 +507,18 @@ TEST(QpInvalidInput, NonFiniteDataAndNonPositiveDefiniteH) {
     p.H.setZero();
     why += expect_invalid(p, "H = 0");
     p = base();
+    p.H << 4, 2, 2, 1;
+    why += expect_invalid(p, "H = [[4, 2], [2, 1]] (rank 1)");
+    QpProblem<3, 4> q;
+    q.H << 1, 1, 0, 1, 1, 0, 0, 0, 1;
+    q.rows = 0;
+    why += expect_invalid(q, "H = [[1, 1, 0], [1, 1, 0], [0, 0, 1]] (singular, positive diagonal)");
+    p = base();
     p.rows = 5;
     why += expect_invalid(p, "rows > M");
     p = base();
     p.rows = -1;
     why += expect_invalid(p, "rows < 0");
-    CHECK_TEXT(why.empty(), why.c_str());
-}
-
-TEST(QpInvalidInput, NumericallySingularH) {
-    // positive but far below float resolution relative to the rest of the diagonal
-    QpProblem<3, 4> q;
-    q.H << 2, 0, 0, 0, 1e-30f, 0, 0, 0, 1;
-    q.f << 1, 1, 1;
-    const std::string why = expect_invalid(q, "H = diag(2, 1e-30, 1)");
     CHECK_TEXT(why.empty(), why.c_str());
 }
 
@@ -578,7 +576,7 @@ void warm_matches_cold(Gen gen, int steps, const char* label) {
         std::string why = check_optimal(p, warm);
         const ref::Problem rp = to_reference(p);
         const double d = scaled_distance(warm, u_of(cold));
-        const double tol = std::max(kUTol, 1e-6 * cond_of(rp));
+        const double tol = u_tolerance(cond_of(rp), ref::solve_by_enumeration(rp).basis_cond);
         if (!(d <= tol)) why += format("\n  warm and cold u differ by %.3g scaled", d) + "\n  cold " + describe_solution(cold);
         if (cold.status != QpStatus::Optimal) why += "\n  cold not optimal: " + describe_solution(cold);
         if (!why.empty()) {
@@ -616,8 +614,9 @@ TEST(QpWarmStart, RowsCountChangeAndUnrelatedProblems) {
             DenseQp<3, 20> fresh;
             fresh.solve(p, cold, false);
             std::string why = check_optimal(p, warm);
+            const ref::Solution e = ref::solve_by_enumeration(to_reference(p));
             const double d = scaled_distance(warm, u_of(cold));
-            if (!(d <= std::max(kUTol, 1e-6 * inst.cond))) why += format("\n  warm/cold differ by %.3g", d);
+            if (!(d <= u_tolerance(inst.cond, e.basis_cond))) why += format("\n  warm/cold differ by %.3g", d);
             if (!why.empty()) {
                 if (failed < 5) report += format("\n[seed %u rows %d]", seed, rows) + why;
                 ++failed;

@@ -8,11 +8,16 @@
 //  - contract: iterations <= kMaxIterations, u finite; Optimal: active_mask only on rows in
 //    use, active_count = popcount(active_mask), lambda = 0 outside the mask, lambda finite;
 //  - the reference's verdict agrees with the construction (infeasible exactly when built so);
-//  - feasible: status Optimal, scaled KKT residuals (qp_reference.hpp) <= kKktTol;
+//  - feasible: status Optimal, scaled KKT residuals (qp_reference.hpp) <= kKktTol (qp_checks.hpp);
 //    where the reference enumerated (n <= 3 always, n = 4 when rows <= 12):
-//    |u - u_ref|_inf / (1 + |u_ref|_inf) <= kUTol and
+//    |u - u_ref|_inf / (1 + |u_ref|_inf) <= u_tolerance = max(kUTol, 1e-6 cond(H),
+//    kKktTol cond(active rows)) and
 //    |J(u) - J(u_ref)| / objective_scale(u_ref) <= kObjTol;
 //  - infeasible: status Infeasible.
+// A failure report names the seed, sizes, kind and condition number, prints the instance
+// (%.9g: the floats exactly), the residuals, the unscaled stationarity vector, every
+// violated or multiplier-carrying row, and the reference's u, lambda and objective; the
+// summary counts the failed solves by kind.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +25,7 @@
 #include <vector>
 
 #include "planner/qp/dense_qp.hpp"
+#include "qp_checks.hpp"
 #include "qp_instances.hpp"
 #include "qp_reference.hpp"
 
@@ -30,27 +36,14 @@ namespace {
 
 namespace ref = fleet::test::qp_reference;
 using namespace fleet::test::qp_instances;
+using namespace fleet::test::qp_checks;
 using fleet::planner::qp::DenseQp;
 using fleet::planner::qp::QpSolution;
 using fleet::planner::qp::QpStatus;
 using fleet::planner::qp::qp_status_name;
 
-constexpr double kKktTol = 1e-5;
-constexpr double kUTol = 1e-4;
-constexpr double kObjTol = 1e-5;
 constexpr int kEnumerateRowsN4 = 12;  // n = 4: enumerate only up to this many rows
 constexpr int kReported = 5;
-
-double max_abs(const std::vector<double>& v) {
-    double m = 0.0;
-    for (double x : v) m = std::max(m, std::fabs(x));
-    return m;
-}
-
-/// Scaled u tolerance: kUTol, or 1e-6 cond(H) when larger (about 8 cond(H) float epsilons:
-/// the forward error float arithmetic can promise on an ill-conditioned H, where the KKT
-/// residuals, a backward error, are the real measure).
-double u_tolerance(double cond) { return std::max(kUTol, 1e-6 * cond); }
 
 /// The unscaled stationarity vector, the rows that are violated or carry a multiplier, and
 /// |u_unc| (the unconstrained minimiser), for a failure report.
@@ -80,10 +73,17 @@ struct Worst {
     std::uint32_t kkt_seed = 0, u_seed = 0, obj_seed = 0;
     long solves = 0, optimal = 0, infeasible = 0, compared = 0;
     long iterations_cold = 0, iterations_warm = 0;
+    // failed solves by kind
+    long wrong_status = 0, contract = 0, stationarity = 0, primal = 0, dual = 0, complementarity = 0, u_off = 0,
+         objective_off = 0;
     std::string text() const {
         return format("%ld solves (%ld optimal, %ld infeasible, %ld compared with the enumeration); worst scaled KKT "
-                      "%.3g (seed %u), worst u error %.3g (seed %u), worst objective error %.3g (seed %u)",
-                      solves, optimal, infeasible, compared, kkt, kkt_seed, u, u_seed, obj, obj_seed);
+                      "%.3g (seed %u), worst u error %.3g (seed %u), worst objective error %.3g (seed %u); failed "
+                      "solves: status %ld, contract %ld, stationarity %ld, primal %ld, dual %ld, complementarity %ld, "
+                      "u %ld, objective %ld; iterations cold %ld, warm %ld",
+                      solves, optimal, infeasible, compared, kkt, kkt_seed, u, u_seed, obj, obj_seed, wrong_status,
+                      contract, stationarity, primal, dual, complementarity, u_off, objective_off, iterations_cold,
+                      iterations_warm);
     }
 };
 
@@ -107,6 +107,7 @@ std::string check_solution(const Instance<N, M>& inst, const ref::Problem& rp, c
     }
     if (!feasible) {
         if (got.status != QpStatus::Infeasible) {
+            ++worst.wrong_status;
             why += format("\n  %s: expected infeasible, got %s", mode, qp_status_name(got.status));
         } else {
             ++worst.infeasible;
@@ -114,6 +115,7 @@ std::string check_solution(const Instance<N, M>& inst, const ref::Problem& rp, c
         return why.empty() ? why : why + "\n  " + mode + ": " + describe_solution(got);
     }
     if (got.status != QpStatus::Optimal) {
+        ++worst.wrong_status;
         why += format("\n  %s: expected optimal, got %s", mode, qp_status_name(got.status));
         if (expected != nullptr) why += "\n  reference u=" + ref::describe_vector(expected->u.data(), N);
         return why + "\n  " + mode + ": " + describe_solution(got);
@@ -136,6 +138,7 @@ std::string check_solution(const Instance<N, M>& inst, const ref::Problem& rp, c
             break;
         }
     }
+    if (!why.empty()) ++worst.contract;
     // KKT
     const std::vector<double> lambda = lambda_of(got, rows);
     const ref::Residuals r = ref::kkt_residuals(rp, u.data(), lambda.data());
@@ -144,6 +147,10 @@ std::string check_solution(const Instance<N, M>& inst, const ref::Problem& rp, c
         worst.kkt_seed = inst.seed;
     }
     if (!(r.max() <= kKktTol)) {
+        worst.stationarity += r.stationarity > kKktTol ? 1 : 0;
+        worst.primal += r.primal > kKktTol ? 1 : 0;
+        worst.dual += r.dual > kKktTol ? 1 : 0;
+        worst.complementarity += r.complementarity > kKktTol ? 1 : 0;
         why += format("\n  %s: scaled KKT residuals stationarity %.3g primal %.3g dual %.3g complementarity %.3g > %.0e",
                       mode, r.stationarity, r.primal, r.dual, r.complementarity, kKktTol);
         why += "\n    " + residual_details(rp, u, lambda);
@@ -164,18 +171,21 @@ std::string check_solution(const Instance<N, M>& inst, const ref::Problem& rp, c
             worst.obj = eJ;
             worst.obj_seed = inst.seed;
         }
-        const double tol_u = u_tolerance(inst.cond);
+        const double tol_u = u_tolerance(inst.cond, expected->basis_cond);
         if (!(eu <= tol_u)) {
+            ++worst.u_off;
             why += format("\n  %s: u differs from the enumeration by %.3g scaled (> %.3g)", mode, eu, tol_u);
         }
         if (!(eJ <= kObjTol)) {
+            ++worst.objective_off;
             why += format("\n  %s: objective %.12g, enumeration %.12g: %.3g scaled (> %.0e)", mode, J,
                           expected->objective, eJ, kObjTol);
         }
         if (!why.empty()) {
             why += "\n  reference u=" + ref::describe_vector(expected->u.data(), N) +
                    " lambda=" + ref::describe_vector(expected->lambda.data(), rows) +
-                   format(" J=%.12g active set 0x%x", expected->objective, expected->active_set);
+                   format(" J=%.12g active set 0x%x (condition %.3g)", expected->objective, expected->active_set,
+                          expected->basis_cond);
         }
     }
     return why.empty() ? why : why + "\n  " + mode + ": " + describe_solution(got);
@@ -220,7 +230,6 @@ void run_property(std::uint32_t first_seed, int count) {
     const std::string label = format("<%d,%d> seeds %u..%u: %d of %d instances failed; ", N, M, first_seed,
                                      first_seed + static_cast<std::uint32_t>(count) - 1, failed, count) +
                               worst.text() + format(" (first %d failures below)", kReported);
-    std::fprintf(stderr, "DEBUG %s\n", label.c_str());
     CHECK_TEXT(failed == 0, (label + report).c_str());
 }
 

@@ -4,3 +4,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_coverage bench_coverage.cpp)
 target_link_libraries(bench_coverage PRIVATE fleet_firmware fleet_coverage_reference benchmark::benchmark)
+
+# UGV-shaped dense QP: per-solve p50/p99/max, cold vs warm, 8 and 16 rows.
+add_executable(bench_qp bench_qp.cpp)
+target_link_libraries(bench_qp PRIVATE fleet_firmware benchmark::benchmark)

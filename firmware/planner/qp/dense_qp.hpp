@@ -70,18 +70,24 @@ public:
 
 private:
     static constexpr std::size_t kN = static_cast<std::size_t>(N);  // array extents
-    static constexpr std::size_t kM = static_cast<std::size_t>(M > 0 ? M : 1);
-    struct Work;  // one solve's factors and working set, on the stack (dense_qp_impl.hpp)
+    static constexpr std::size_t kMs = static_cast<std::size_t>(M > 0 ? M : 1);
+    struct Work;  // one solve's factors, row scales and working set, on the stack (dense_qp_impl.hpp)
 
     /// H = L L^T of the symmetric part of H into j0_ = L^{-T}; false when not positive definite.
     /// Skipped when H is bit-for-bit the last H that factored (a controller's H rarely changes).
     bool factor(const Eigen::Matrix<float, N, N>& H);
 
+    /// Warm start's fast path: the optimum with the rows of `warm` as equalities into x, lam
+    /// (per active row), act, q; returns their mask when it satisfies the KKT conditions, else 0.
+    std::uint32_t warm_set(const QpProblem<N, M>& p, const Work& w, std::uint32_t warm, int rows, const float* u0,
+                           float* x, float* lam, int* act, int& q) const;
+
     std::uint32_t warm_mask_ = 0;  ///< active set of the last Optimal solve
     int warm_rows_ = -1;           ///< its p.rows: a different count means a different problem
     bool h_cached_ = false;
-    float h_cache_[kN * kN] = {};    ///< the H that j0_ belongs to (column-major)
-    float j0_[kN * kN] = {};         ///< L^{-T}, upper triangular, column-major
+    float h_cache_[kN * kN] = {};  ///< the H that j0_ belongs to (column-major)
+    float j0_[kN][kN] = {};        ///< L^{-T}: j0_[c][r] = (L^{-T})(r, c), zero below the diagonal
+    float hinv_[kN][kN] = {};      ///< H^{-1} = J0 J0^T
 };
 
 }  // namespace fleet::planner::qp

@@ -1,161 +1,182 @@
 #pragma once
-// DenseQp<N, M>::solve: Goldfarb-Idnani dual active set (Goldfarb & Idnani 1983, the
-// quadprog formulation), in float with plain arrays. Included by dense_qp.hpp only; see
-// README.md in this folder for the method, tolerances and the warm start.
+// DenseQp<N, M>::solve: Goldfarb-Idnani dual active set in float with plain arrays.
+// Included by dense_qp.hpp only; README.md in this folder has the method, bounds and
+// tolerances.
 //
-// Notation: H = L L^T, J = L^{-T} Q with Q orthogonal, active normals N_A = A(act, :)^T and
-// L^{-1} N_A = Q1 R (R upper triangular q x q). Then for the active set as equalities
-//   w = R^{-T} (b_A - N_A^T u0),  lambda_A = R^{-1} w,  u = u0 + J1 w    (u0 = -H^{-1} f)
-// and the first q columns of J span H^{-1} N_A while the others (J2) span its H-orthogonal
-// complement, so z = J2 J2^T a is the primal step that moves row a and keeps the active rows.
+// Notation: H = L L^T, rows used scaled, ah_i = a_i s_i, bh_i = b_i s_i with s_i = 1 / |a_i|_1
+// (slacks, multipliers and tolerances then do not depend on how a row is scaled, and sums of
+// squares cannot overflow; lambda_i = lam_i s_i). J = L^{-T} Q with Q orthogonal; for the
+// active normals N_A, L^{-1} N_A = Q1 R with R upper triangular (q x q). The first q columns
+// of J span H^{-1} N_A, the others (J2) its H-orthogonal complement: for a row a with
+// d = J^T a, z = J2 d2 is the primal step that moves a.u and keeps the active rows, and
+// r = R^{-1} d1 the matching change of the active multipliers.
+//
+// Speed: every small loop runs over all N slots (unrolled), with R's unused columns, rinv and
+// lam kept at zero past q so the extra slots contribute exact zeros; row loops run over all
+// M rows straight from A's column-major storage, rows past p.rows closed by an infinite gate.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "dense_qp.hpp"
+
+#define FLEET_QP_UNROLL _Pragma("GCC unroll 8")
 
 namespace fleet::planner::qp {
 
 namespace detail {
 constexpr float kInf = std::numeric_limits<float>::infinity();
-/// Row i counts as violated when a_i u - b_i < -kFeasTol (|a_i|_1 |u|_inf + |b_i|): a few
-/// float ulps of the terms the slack is made of, so rounding never re-adds a satisfied row.
+/// Row i counts as violated when its scaled slack is below -kFeasTol (|u|_max + |bh_i|), |u|_max
+/// the largest iterate so far: a few ulps of what the slack is built from (u is reached as
+/// u0 + steps), so rounding never re-adds a satisfied row.
 constexpr float kFeasTol = 1.0e-6f;
 /// A row is linearly dependent on the active set when its part outside their span is below
-/// kDepTol of its length, both measured in the H^{-1} metric (|J2^T a| vs |J^T a|).
+/// kDepTol of its length, in the H^{-1} metric: |J2^T a| <= kDepTol |J^T a|.
 constexpr float kDepTol = 1.0e-5f;
 constexpr float kDepTol2 = kDepTol * kDepTol;
-/// Cholesky pivot j must keep this fraction of H_jj: H numerically singular is rejected.
+/// Refine the result when the largest iterate exceeded |u| by this factor (rounding of u is
+/// then above ~1e-6 of |u|).
+constexpr float kRefineRatio = 4.0f;
+/// Cholesky pivot j must keep this fraction of H_jj: H singular in float is rejected.
 constexpr float kPivotTol = 1.0e-6f;
 
-inline float abs_f(float v) { return v < 0.0f ? -v : v; }
+inline float abs_f(float v) { return std::fabs(v); }
+inline float max_f(float a, float b) { return a > b ? a : b; }
+/// max(v, 0) on the bits (sign bit set: 0): a float select against a constant tends to
+/// compile to a branch, which mispredicts on random data.
+inline float pos_part(float v) {
+    std::int32_t b;
+    std::memcpy(&b, &v, sizeof b);
+    b &= ~(b >> 31);
+    std::memcpy(&v, &b, sizeof v);
+    return v;
+}
 }  // namespace detail
 
 template <int N, int M>
 struct DenseQp<N, M>::Work {
-    // Rows are used scaled by sc[i] = 1 / |a_i|_1, so slacks, multipliers and tolerances do
-    // not depend on how a row is scaled and sums of squares of normals cannot overflow.
-    const QpProblem<N, M>& p;
-    const float* sc;
-    float J[kN][kN];  ///< J[c][i] = J(i, c): column c of L^{-T} Q
-    float R[kN][kN];  ///< R[c][r] = R(r, c), upper triangular, first q columns in use
-    float x[kN];      ///< current iterate u
-    float lam[kN];    ///< multipliers of the active (scaled) rows, in the order of act
-    int act[kN];      ///< active rows, in the order of R's columns
+    float J[kN][kN];       ///< J[c][i] = J(i, c)
+    float R[kN][kN] = {};  ///< R[c][r] = R(r, c); columns >= q zero
+    float rinv[kN] = {};   ///< 1 / R(j, j); 0 for j >= q
+    float free[kN];        ///< 1 for slots >= q (columns of J2), else 0
+    float lam[kN] = {};    ///< multipliers of the active scaled rows (order of act); 0 for j >= q
+    float x[kN];           ///< iterate u
+    int act[kN] = {};      ///< active rows, in the order of R's columns
     int q = 0;
     std::uint32_t mask = 0;
+    float sc[kMs];         ///< 1 / |a_i|_1; 0 for a zero row
+    float tb[kMs];         ///< kFeasTol |bh_i|
+    float tg[kMs];         ///< tb, or +inf for a row that may not be added (active, past p.rows)
 
-    Work(const QpProblem<N, M>& problem, const float* scale) : p(problem), sc(scale) {}
-
-    /// Scaled slack of row i at v.
-    float slack(int i, const float* v) const {
-        float s = -p.b(i);
-        for (int k = 0; k < N; ++k) s += p.A(i, k) * v[k];
-        return s * sc[i];
-    }
-
-    /// d = J^T a_row (scaled), the row's normal in the current basis.
-    void project(int row, float* d) const {
+    /// d = J^T ah_row.
+    [[gnu::always_inline]] void project(const QpProblem<N, M>& p, int row, float* d) const {
         float a[kN];
-        for (int k = 0; k < N; ++k) a[k] = p.A(row, k) * sc[row];
-        for (int c = 0; c < N; ++c) {
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) a[k] = p.A(row, k) * sc[row];
+        FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
             float s = 0.0f;
-            for (int k = 0; k < N; ++k) s += J[c][k] * a[k];
+            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) s += J[c][k] * a[k];
             d[c] = s;
         }
     }
 
-    /// r = R^{-1} d[0..q): how the active multipliers change per unit multiplier of the new row.
-    void back_solve(const float* d, float* r) const {
-        for (int j = q - 1; j >= 0; --j) {
+    /// r = R^{-1} d (r_j = 0 for j >= q).
+    [[gnu::always_inline]] void back_solve(const float* d, float* r) const {
+        FLEET_QP_UNROLL for (int j = N - 1; j >= 0; --j) {
             float s = d[j];
-            for (int k = j + 1; k < q; ++k) s -= R[k][j] * r[k];
-            r[j] = s / R[j][j];
+            FLEET_QP_UNROLL for (int k = j + 1; k < N; ++k) s -= R[k][j] * r[k];
+            r[j] = s * rinv[j];
         }
     }
 
-    /// w = R^{-T} (-slack of the active rows at v): the H^{-1}-metric step coefficients that
-    /// put v on every active row.
-    void forward_solve(const float* v, float* w) const {
-        for (int j = 0; j < q; ++j) {
-            float s = -slack(act[j], v);
-            for (int k = 0; k < j; ++k) s -= R[j][k] * w[k];
-            w[j] = s / R[j][j];
+    /// w = R^{-T} c (w_j = 0 for j >= q).
+    [[gnu::always_inline]] void forward_solve(const float* c, float* w) const {
+        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
+            float s = c[j];
+            FLEET_QP_UNROLL for (int k = 0; k < j; ++k) s -= R[j][k] * w[k];
+            w[j] = s * rinv[j];
         }
     }
 
-    /// Appends row `row` with normal d = J^T a (d[q..N) not negligible): Givens rotations fold
-    /// d[q..N) into d[q], applied to J's columns, and d[0..q] becomes R's new column.
-    void add(float* d, int row, float lam_row) {
-        for (int j = N - 1; j > q; --j) {
-            const float h = std::sqrt(d[j - 1] * d[j - 1] + d[j] * d[j]);
-            if (h == 0.0f) continue;
-            const float inv = 1.0f / h;
-            const float c = d[j - 1] * inv, s = d[j] * inv;
-            d[j - 1] = h;
-            d[j] = 0.0f;
-            for (int i = 0; i < N; ++i) {
-                const float a = J[j - 1][i], b = J[j][i];
-                J[j - 1][i] = c * a + s * b;
-                J[j][i] = c * b - s * a;
-            }
+    /// x += J w.
+    [[gnu::always_inline]] void step(const float* w) {
+        FLEET_QP_UNROLL for (int c = 0; c < N; ++c)
+            FLEET_QP_UNROLL for (int i = 0; i < N; ++i) x[i] += w[c] * J[c][i];
+    }
+
+    /// Scaled residuals bh - ah.v of the active rows (0 for j >= q).
+    [[gnu::always_inline]] void active_residual(const QpProblem<N, M>& p, const float* v, float* res) const {
+        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
+            res[j] = 0.0f;
+            if (j >= q) continue;
+            const int i = act[j];
+            float s = p.b(i);
+            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) s -= p.A(i, k) * v[k];
+            res[j] = s * sc[i];
         }
-        for (int i = 0; i <= q; ++i) R[q][i] = d[i];
+    }
+
+    /// Appends `row` with d = J^T ah (|d[q..N)|^2 = d2 > 0): the Householder reflection of
+    /// slots q..N-1 that maps d[q..N) to (sigma, 0, ..), applied to J's columns; d[0..q) and
+    /// sigma become R's column q.
+    [[gnu::always_inline]] void add(const float* d, float d2, int row, float lam_row) {
+        if (q < 0 || q >= N) return;  // unreachable (d2 > 0 needs q < N); keeps the bounds evident
+        const float n = std::sqrt(d2);
+        const float dq = d[q];
+        const float sigma = dq >= 0.0f ? -n : n;  // v_q = dq - sigma without cancellation
+        const float beta = 1.0f / (n * (n + detail::abs_f(dq)));  // 2 / v^T v
+        float v[kN];
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) v[k] = k < q ? 0.0f : (k == q ? dq - sigma : d[k]);
+        FLEET_QP_UNROLL for (int i = 0; i < N; ++i) {
+            float w = 0.0f;
+            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) w += J[k][i] * v[k];
+            w *= beta;
+            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) J[k][i] -= w * v[k];
+        }
+        FLEET_QP_UNROLL for (int i = 0; i < N; ++i) R[q][i] = i < q ? d[i] : (i == q ? sigma : 0.0f);
+        rinv[q] = 1.0f / sigma;
         act[q] = row;
         lam[q] = lam_row;
+        free[q] = 0.0f;
+        tg[row] = detail::kInf;
         mask |= 1u << static_cast<unsigned>(row);
         ++q;
     }
 
     /// Removes active entry l: R loses column l (upper Hessenberg from there), Givens on
-    /// rows (j, j+1) restore the triangle and the same rotations keep J = L^{-T} Q.
-    void drop(int l) {
+    /// rows (j, j+1) restore the triangle and the same rotations keep L^{-1} N_A = Q1 R.
+    [[gnu::always_inline]] void drop(int l) {
+        if (l < 0 || l >= q || q > N) return;  // unreachable; keeps the bounds evident
+        tg[act[l]] = tb[act[l]];
         mask &= ~(1u << static_cast<unsigned>(act[l]));
         for (int c = l; c + 1 < q; ++c) {
-            for (int i = 0; i <= c + 1; ++i) R[c][i] = R[c + 1][i];
+            FLEET_QP_UNROLL for (int i = 0; i < N; ++i) R[c][i] = R[c + 1][i];
             act[c] = act[c + 1];
             lam[c] = lam[c + 1];
         }
         --q;
+        FLEET_QP_UNROLL for (int i = 0; i < N; ++i) R[q][i] = 0.0f;
+        rinv[q] = 0.0f;
+        lam[q] = 0.0f;
+        act[q] = 0;
+        free[q] = 1.0f;
         for (int j = l; j < q; ++j) {
             const float a0 = R[j][j], a1 = R[j][j + 1];
-            const float h = std::sqrt(a0 * a0 + a1 * a1);
-            if (h == 0.0f) continue;
+            const float h = std::sqrt(a0 * a0 + a1 * a1);  // > 0: a1 was a diagonal entry
             const float inv = 1.0f / h;
             const float c = a0 * inv, s = a1 * inv;
-            R[j][j] = h;
-            R[j][j + 1] = 0.0f;
-            for (int k = j + 1; k < q; ++k) {
+            for (int k = j; k < q; ++k) {
                 const float u = R[k][j], v = R[k][j + 1];
                 R[k][j] = c * u + s * v;
                 R[k][j + 1] = c * v - s * u;
             }
-            for (int i = 0; i < N; ++i) {
+            R[j][j + 1] = 0.0f;
+            rinv[j] = inv;
+            FLEET_QP_UNROLL for (int i = 0; i < N; ++i) {
                 const float u = J[j][i], v = J[j + 1][i];
                 J[j][i] = c * u + s * v;
                 J[j + 1][i] = c * v - s * u;
             }
-        }
-    }
-
-    /// The equality-constrained optimum on the active set from u0: x and lam (may be < 0).
-    void solve_active(const float* u0) {
-        float w[kN];
-        forward_solve(u0, w);
-        back_solve(w, lam);
-        for (int i = 0; i < N; ++i) x[i] = u0[i];
-        for (int j = 0; j < q; ++j)
-            for (int i = 0; i < N; ++i) x[i] += J[j][i] * w[j];
-    }
-
-    /// The same solve for the residual slacks at x, added to x and lam.
-    void refine() {
-        float w[kN], dl[kN];
-        forward_solve(x, w);
-        back_solve(w, dl);
-        for (int j = 0; j < q; ++j) {
-            for (int i = 0; i < N; ++i) x[i] += J[j][i] * w[j];
-            lam[j] = lam[j] + dl[j] > 0.0f ? lam[j] + dl[j] : 0.0f;
         }
     }
 };
@@ -164,115 +185,254 @@ template <int N, int M>
 bool DenseQp<N, M>::factor(const Eigen::Matrix<float, N, N>& H) {
     if (h_cached_) {
         bool same = true;
-        for (int k = 0; k < N * N; ++k) same &= H.data()[k] == h_cache_[k];
+        FLEET_QP_UNROLL for (int k = 0; k < N * N; ++k) same &= H.data()[k] == h_cache_[k];
         if (same) return true;
     }
     h_cached_ = false;
     float L[kN][kN];  // L[i][j], lower triangle
-    float inv[kN];   // 1 / L[j][j]
-    for (int j = 0; j < N; ++j) {
+    float inv[kN];    // 1 / L[j][j]
+    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
         float piv = H(j, j);
-        for (int k = 0; k < j; ++k) piv -= L[j][k] * L[j][k];
+        FLEET_QP_UNROLL for (int k = 0; k < j; ++k) piv -= L[j][k] * L[j][k];
         // Fails for NaN, H_jj <= 0 and a pivot lost to cancellation (H singular in float).
         if (!(piv > detail::kPivotTol * H(j, j)) || !(piv > 0.0f)) return false;
         L[j][j] = std::sqrt(piv);
         inv[j] = 1.0f / L[j][j];
-        for (int i = j + 1; i < N; ++i) {
+        FLEET_QP_UNROLL for (int i = j + 1; i < N; ++i) {
             float s = 0.5f * (H(i, j) + H(j, i));  // u^T H u only sees the symmetric part
-            for (int k = 0; k < j; ++k) s -= L[i][k] * L[j][k];
+            FLEET_QP_UNROLL for (int k = 0; k < j; ++k) s -= L[i][k] * L[j][k];
             L[i][j] = s * inv[j];
         }
     }
-    // L^{-1} by forward substitution, stored transposed: j0_[c*N + r] = (L^{-T})(r, c) = (L^{-1})(c, r).
-    for (int c = 0; c < N; ++c) {
-        for (int r = 0; r < c; ++r) {
+    // J0 = L^{-T}: row c of L^{-1} by forward substitution is column c of J0.
+    FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
+        FLEET_QP_UNROLL for (int r = 0; r < c; ++r) {
             float s = 0.0f;
-            for (int k = r; k < c; ++k) s += L[c][k] * j0_[k * N + r];
-            j0_[c * N + r] = -s * inv[c];
+            FLEET_QP_UNROLL for (int k = r; k < c; ++k) s += L[c][k] * j0_[k][r];
+            j0_[c][r] = -s * inv[c];
         }
-        j0_[c * N + c] = inv[c];
-        for (int r = c + 1; r < N; ++r) j0_[c * N + r] = 0.0f;
+        j0_[c][c] = inv[c];
+        FLEET_QP_UNROLL for (int r = c + 1; r < N; ++r) j0_[c][r] = 0.0f;
     }
-    for (int k = 0; k < N * N; ++k) h_cache_[k] = H.data()[k];
+    // H^{-1} = J0 J0^T (symmetric), so that u0 = -H^{-1} f is a single product per solve.
+    FLEET_QP_UNROLL for (int r = 0; r < N; ++r)
+        FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
+            float s = 0.0f;
+            FLEET_QP_UNROLL for (int k = (r > c ? r : c); k < N; ++k) s += j0_[k][r] * j0_[k][c];
+            hinv_[c][r] = s;
+        }
+    FLEET_QP_UNROLL for (int k = 0; k < N * N; ++k) h_cache_[k] = H.data()[k];
     h_cached_ = true;
     return true;
 }
 
 template <int N, int M>
+std::uint32_t DenseQp<N, M>::warm_set(const QpProblem<N, M>& p, const Work& w, std::uint32_t warm, int rows,
+                                      const float* u0, float* x, float* lam, int* act, int& q) const {
+    using detail::abs_f;
+    using detail::max_f;
+    std::uint32_t mask = 0;
+    for (int i = 0; i < rows && q < N; ++i)
+        if (((warm >> static_cast<unsigned>(i)) & 1u) != 0u && w.sc[i] != 0.0f) {
+            act[q++] = i;
+            mask |= 1u << static_cast<unsigned>(i);
+        }
+    if (q == 0) return 0u;
+    // Slots past q are padded with an identity block so every loop runs over all N slots.
+    float a[kN][kN], ha[kN][kN], S[kN][kN], dinv[kN], c[kN];
+    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) a[j][k] = j < q ? p.A(act[j], k) : 0.0f;
+        c[j] = j < q ? p.b(act[j]) : 0.0f;
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) c[j] -= a[j][k] * u0[k];
+        FLEET_QP_UNROLL for (int r = 0; r < N; ++r) {
+            float s = 0.0f;
+            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) s += hinv_[k][r] * a[j][k];
+            ha[j][r] = s;  // H^{-1} a_j
+        }
+    }
+    FLEET_QP_UNROLL for (int j = 0; j < N; ++j)
+        FLEET_QP_UNROLL for (int k = 0; k <= j; ++k) {
+            float s = j == k && j >= q ? 1.0f : 0.0f;
+            FLEET_QP_UNROLL for (int r = 0; r < N; ++r) s += a[j][r] * ha[k][r];
+            S[j][k] = s;
+        }
+    // S = L D L^T in place (L unit lower); a pivot that lost all but kDepTol^2 of its diagonal
+    // means rows dependent in the metric of H: leave that case to the J/R path.
+    bool ok = true;
+    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
+        FLEET_QP_UNROLL for (int k = 0; k < j; ++k) {
+            float s = S[j][k];
+            FLEET_QP_UNROLL for (int m = 0; m < k; ++m) s -= S[j][m] * S[k][m] * S[m][m];
+            S[j][k] = s * dinv[k];
+        }
+        float dj = S[j][j];
+        FLEET_QP_UNROLL for (int m = 0; m < j; ++m) dj -= S[j][m] * S[j][m] * S[m][m];
+        ok &= dj > detail::kDepTol2 * S[j][j];
+        S[j][j] = dj;
+        dinv[j] = 1.0f / dj;
+    }
+    if (!ok) return 0u;
+    // lam = S^{-1} c, x = u0 + H^{-1} A_S^T lam, then once more for the residual (refinement:
+    // x = u0 + correction carries eps |u0|).
+    auto solve_s = [&](float* v) {
+        FLEET_QP_UNROLL for (int j = 0; j < N; ++j)
+            FLEET_QP_UNROLL for (int k = 0; k < j; ++k) v[j] -= S[j][k] * v[k];
+        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) v[j] *= dinv[j];
+        FLEET_QP_UNROLL for (int j = N - 1; j >= 0; --j)
+            FLEET_QP_UNROLL for (int k = j + 1; k < N; ++k) v[j] -= S[k][j] * v[k];
+    };
+    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) lam[j] = c[j];
+    solve_s(lam);
+    FLEET_QP_UNROLL for (int r = 0; r < N; ++r) {
+        x[r] = u0[r];
+        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) x[r] += ha[j][r] * lam[j];
+    }
+    float dl[kN];
+    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
+        dl[j] = j < q ? p.b(act[j]) : 0.0f;
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) dl[j] -= a[j][k] * x[k];
+    }
+    solve_s(dl);
+    bool dual_ok = true;
+    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
+        lam[j] += dl[j];
+        dual_ok &= !(lam[j] < 0.0f);
+    }
+    FLEET_QP_UNROLL for (int r = 0; r < N; ++r)
+        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) x[r] += ha[j][r] * dl[j];
+    if (!dual_ok) return 0u;
+    // Every other row must hold, with the loop's tolerance.
+    float xscale = 0.0f;
+    FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xscale = max_f(xscale, max_f(abs_f(u0[k]), abs_f(x[k])));
+    const float tol_x = detail::kFeasTol * xscale;
+    float s[kMs];
+    for (int i = 0; i < M; ++i) s[i] = -p.b(i);
+    FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
+        for (int i = 0; i < M; ++i) s[i] += p.A(i, k) * x[k];
+    bool primal_ok = true;
+    for (int i = 0; i < M; ++i) primal_ok &= !(s[i] * w.sc[i] + tol_x + w.tg[i] < 0.0f) || ((mask >> i) & 1u) != 0u;
+    return primal_ok ? mask : 0u;
+}
+
+template <int N, int M>
 QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, bool warm_start) {
     using detail::abs_f;
-    out.u.setZero();
-    out.lambda.setZero();
-    out.active_mask = 0;
-    out.active_count = 0;
-    out.iterations = 0;
-    out.status = QpStatus::InvalidInput;
+    using detail::kInf;
+    using detail::max_f;
     const int rows = p.rows;
     const std::uint32_t warm = (warm_start && rows == warm_rows_) ? warm_mask_ : 0u;
     warm_mask_ = 0;  // set again only by an Optimal solve
-    if (rows < 0 || rows > M) return out.status;
+    auto invalid = [&out]() {
+        out.u.setZero();
+        out.lambda.setZero();
+        out.active_mask = 0;
+        out.active_count = 0;
+        out.iterations = 0;
+        out.status = QpStatus::InvalidInput;
+        return out.status;
+    };
+    // Writes a result. A non-finite one (only when float overflows on extreme finite data) is
+    // InvalidInput with u = 0, never NaN.
+    auto report = [&](const float* x, const float* lam, const int* act, int q, std::uint32_t mask, int it,
+                      QpStatus status) {
+        float probe = 0.0f;
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) probe += (x[k] - x[k]) + (lam[k] - lam[k]);
+        if (!(probe == 0.0f)) return invalid();
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) out.u(k) = x[k];
+        out.lambda.setZero();
+        for (int j = 0; j < q; ++j) out.lambda(act[j]) = lam[j];
+        out.active_mask = mask;
+        out.active_count = static_cast<std::uint8_t>(q);
+        out.iterations = static_cast<std::uint8_t>(it);
+        out.status = status;
+        if (status == QpStatus::Optimal) {
+            warm_mask_ = mask;
+            warm_rows_ = rows;
+        }
+        return status;
+    };
+    if (rows < 0 || rows > M || !factor(p.H)) return invalid();  // NaN in H fails the factor too
 
-    // Finiteness of everything used: v - v is 0 for finite v and NaN for NaN and +-inf.
-    // Row scales on the way; a zero row is satisfied (b <= 0) or contradicts itself (b > 0).
-    float nan_probe = 0.0f;
-    float sc[kM];  // 1 / |a_i|_1, 0 for a zero row
-    bool zero_row_violated = false;
-    for (int k = 0; k < N * N; ++k) nan_probe += p.H.data()[k] - p.H.data()[k];
-    for (int k = 0; k < N; ++k) nan_probe += p.f(k) - p.f(k);
-    for (int i = 0; i < rows; ++i) {
-        float n1 = 0.0f;
-        for (int k = 0; k < N; ++k) n1 += abs_f(p.A(i, k));
-        nan_probe += (n1 - n1) + (p.b(i) - p.b(i));
-        const bool zero = !(n1 >= std::numeric_limits<float>::min());
-        sc[i] = zero ? 0.0f : 1.0f / n1;
-        zero_row_violated |= zero && p.b(i) > 0.0f;
+    Work w;
+    // Row scales and tolerances; finiteness of A and b on the way (v - v is 0 for finite v,
+    // NaN for NaN and inf). A zero row is satisfied (b <= 0) or contradicts itself (b > 0).
+    // Branch-free loops over all M rows so that they vectorise.
+    float n1[kMs], inv[kMs];
+    for (int i = 0; i < M; ++i) n1[i] = 0.0f;
+    FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
+        for (int i = 0; i < M; ++i) n1[i] += abs_f(p.A(i, k));
+    for (int i = 0; i < M; ++i) inv[i] = 1.0f / n1[i];
+    int bad = 0;  // bit 0: NaN or inf in a used row; bit 1: a zero row with b > 0
+    for (int i = 0; i < M; ++i) {
+        const float bi = p.b(i);
+        const int zero = !(n1[i] >= std::numeric_limits<float>::min());
+        const int used = i < rows;
+        const int non_finite = !((n1[i] - n1[i]) + (bi - bi) == 0.0f);
+        bad |= (used & non_finite) | ((used & zero & (bi > 0.0f)) << 1);
+        w.sc[i] = zero ? 0.0f : inv[i];
+        w.tb[i] = detail::kFeasTol * abs_f(bi) * w.sc[i];
+        w.tg[i] = used ? w.tb[i] : kInf;
     }
-    if (!(nan_probe == 0.0f) || !factor(p.H)) return out.status;
-
-    // Unconstrained minimum u0 = -H^{-1} f = -J0 J0^T f.
-    const float* j0 = j0_;
+    // Unconstrained minimum u0 = -H^{-1} f.
     float u0[kN];
-    {
-        float t[kN];
-        for (int c = 0; c < N; ++c) {
-            float s = 0.0f;
-            for (int r = 0; r <= c; ++r) s += j0[c * N + r] * p.f(r);
-            t[c] = s;
-        }
-        for (int r = 0; r < N; ++r) {
-            float s = 0.0f;
-            for (int c = r; c < N; ++c) s += j0[c * N + r] * t[c];
-            u0[r] = -s;
+    float nan_probe = 0.0f;
+    FLEET_QP_UNROLL for (int r = 0; r < N; ++r) {
+        float s = 0.0f;
+        FLEET_QP_UNROLL for (int c = 0; c < N; ++c) s -= hinv_[c][r] * p.f(c);
+        u0[r] = s;
+        nan_probe += s - s;  // NaN or inf in f
+    }
+    if ((bad & 1) != 0 || !(nan_probe == 0.0f)) return invalid();
+
+    FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
+        FLEET_QP_UNROLL for (int i = 0; i < N; ++i) w.J[c][i] = j0_[c][i];
+        w.x[c] = u0[c];
+        w.free[c] = 1.0f;
+    }
+    int it = 0;
+    QpStatus status = (bad & 2) != 0 ? QpStatus::Infeasible : QpStatus::Optimal;
+
+    // Warm start, fast path: the previous active set as equalities through its Schur complement
+    // S = A_S H^{-1} A_S^T (LDL^T, no square roots, no J or R), accepted when every multiplier
+    // is >= 0 and every other row holds: then this is the optimum. Otherwise (set changed,
+    // rows now dependent) the J/R path below rebuilds the set and carries on from it.
+    if constexpr (M > 0) {
+        if (warm != 0u && status == QpStatus::Optimal) {
+            float x[kN], lam[kN];
+            int act[kN];
+            int q = 0;
+            const std::uint32_t mask = warm_set(p, w, warm, rows, u0, x, lam, act, q);
+            if (mask != 0u) return report(x, lam, act, q, mask, 0, QpStatus::Optimal);
         }
     }
-
-    Work w(p, sc);
-    for (int c = 0; c < N; ++c)
-        for (int i = 0; i < N; ++i) w.J[c][i] = j0[c * N + i];
-    for (int i = 0; i < N; ++i) w.x[i] = u0[i];
-    int it = 0;
-    QpStatus status = zero_row_violated ? QpStatus::Infeasible : QpStatus::Optimal;
 
     // Warm start: the previous active set as equalities. Rows now dependent are left out;
-    // negative multipliers are dropped (most negative first, re-solving each time) until the
-    // pair (x, lam >= 0) is a valid dual-feasible start for the loop below.
+    // negative multipliers are dropped (most negative first, re-solving each time) until
+    // (x, lam >= 0) is a valid dual-feasible start for the loop below.
     if (warm != 0u && status == QpStatus::Optimal) {
         for (int i = 0; i < rows && w.q < N; ++i) {
-            if (((warm >> static_cast<unsigned>(i)) & 1u) == 0u || sc[i] == 0.0f) continue;
+            if (((warm >> static_cast<unsigned>(i)) & 1u) == 0u || w.sc[i] == 0.0f) continue;
             float d[kN];
-            w.project(i, d);
+            w.project(p, i, d);
             float dd = 0.0f, d2 = 0.0f;
-            for (int k = 0; k < N; ++k) dd += d[k] * d[k];
-            for (int k = w.q; k < N; ++k) d2 += d[k] * d[k];
-            if (d2 > detail::kDepTol2 * dd) w.add(d, i, 0.0f);
+            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) {
+                dd += d[k] * d[k];
+                d2 += w.free[k] * d[k] * d[k];
+            }
+            if (d2 > detail::kDepTol2 * dd) w.add(d, d2, i, 0.0f);
         }
-        for (int pass = 0; pass <= N; ++pass) {  // q drops at most, then one clean pass
-            w.solve_active(u0);
+        for (int pass = 0; pass <= N && w.q > 0; ++pass) {  // q drops at most
+            float c[kN], v[kN];
+            w.active_residual(p, u0, c);
+            w.forward_solve(c, v);
+            w.back_solve(v, w.lam);
             int worst = -1;
             float lam_min = 0.0f;
-            for (int j = 0; j < w.q; ++j)
-                if (w.lam[j] < lam_min) lam_min = w.lam[j], worst = j;
-            if (worst < 0) break;
+            FLEET_QP_UNROLL for (int j = 0; j < N; ++j) if (w.lam[j] < lam_min) lam_min = w.lam[j], worst = j;
+            if (worst < 0) {
+                w.step(v);
+                break;
+            }
             w.drop(worst);
             ++it;
         }
@@ -280,98 +440,111 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
 
     // Goldfarb-Idnani: (x, lam >= 0) is always the optimum with the active rows as equalities;
     // add the most violated row, dropping rows whose multiplier would turn negative on the way.
-    // x's rounding error scales with the largest iterate (x = u0 + steps), so does the tolerance.
+    // The scaled slacks s of all rows are computed once and then moved with x (s += t Ah z,
+    // Ah z formed while the step length is still being divided out).
+    float s[kMs];
+    {
+        float xk[kN];
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xk[k] = w.x[k];
+        for (int i = 0; i < M; ++i) s[i] = -p.b(i);
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
+            for (int i = 0; i < M; ++i) s[i] += p.A(i, k) * xk[k];
+        for (int i = 0; i < M; ++i) s[i] *= w.sc[i];
+    }
     float xscale = 0.0f;
-    for (int k = 0; k < N; ++k) xscale = abs_f(u0[k]) > xscale ? abs_f(u0[k]) : xscale;
+    FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xscale = max_f(xscale, abs_f(u0[k]));
     while (status == QpStatus::Optimal) {  // every pass adds or drops, counted against kMaxIterations
-        for (int k = 0; k < N; ++k) xscale = abs_f(w.x[k]) > xscale ? abs_f(w.x[k]) : xscale;
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xscale = max_f(xscale, abs_f(w.x[k]));
+        // The most violated row beyond its tolerance. (A branch-free argmin measured slower:
+        // with most rows satisfied the compare is well predicted.)
+        const float tol_x = detail::kFeasTol * xscale;
         int pick = -1;
-        float s_pick = 0.0f;
-        for (int i = 0; i < rows; ++i) {
-            const float s = w.slack(i, w.x);
-            const float tol = detail::kFeasTol * (xscale + abs_f(p.b(i)) * sc[i]);
-            // Violated, not active, and the most violated so far; a NaN slack never qualifies.
-            if (s < -tol && s < s_pick && ((w.mask >> static_cast<unsigned>(i)) & 1u) == 0u) pick = i, s_pick = s;
+        float best = 0.0f;
+        for (int i = 0; i < M; ++i) {
+            const float v = s[i] + tol_x + w.tg[i];  // < 0: violated (never for NaN)
+            if (v < best) best = v, pick = i;
         }
         if (pick < 0) break;
+        float s_pick = s[pick];
 
         float lam_p = 0.0f;  // multiplier of the row being added
-        bool added = false;
-        while (!added) {
+        for (;;) {
             if (it >= kMaxIterations) {
                 status = QpStatus::IterationLimit;
                 break;
             }
-            float d[kN], r[kN];
-            w.project(pick, d);
+            float d[kN], r[kN], z[kN];
+            w.project(p, pick, d);
             float dd = 0.0f, d2 = 0.0f;
-            for (int k = 0; k < N; ++k) dd += d[k] * d[k];
-            for (int k = w.q; k < N; ++k) d2 += d[k] * d[k];
+            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) {
+                dd += d[k] * d[k];
+                d2 += w.free[k] * d[k] * d[k];
+            }
+            // Primal direction z = J2 d2 and the slack change per unit step.
+            FLEET_QP_UNROLL for (int i = 0; i < N; ++i) z[i] = 0.0f;
+            FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
+                const float dc = w.free[c] * d[c];
+                FLEET_QP_UNROLL for (int i = 0; i < N; ++i) z[i] += dc * w.J[c][i];
+            }
+            float ds[kMs];
+            for (int i = 0; i < M; ++i) ds[i] = 0.0f;
+            FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
+                for (int i = 0; i < M; ++i) ds[i] += p.A(i, k) * z[k];
             w.back_solve(d, r);
-            const bool dependent = !(d2 > detail::kDepTol2 * dd);
-            // Partial step t1: the largest dual step keeping the active multipliers >= 0.
-            // For a dependent row r is its combination of active rows; rounding-level r_j must
-            // not count as positive there, or an infeasible pair would look feasible.
+            const bool dependent = !(d2 > detail::kDepTol2 * dd);  // also a zero row
+            // Partial step t1 = min lam_j / r_j over r_j > 0 (compared without dividing): the
+            // largest dual step keeping the active multipliers >= 0. For a dependent row r is
+            // its combination of active rows; rounding-level r_j must not count as positive
+            // there, or a contradictory pair would look feasible. (r_j = 0 for j >= q.)
             int l = -1;
-            float t1 = detail::kInf;
-            for (int j = 0; j < w.q; ++j) {
+            float lam_l = 0.0f, r_l = 1.0f;
+            FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
                 const float rjj = r[j] * w.R[j][j];
-                const bool positive = dependent ? (r[j] > 0.0f && rjj * rjj > detail::kDepTol2 * dd) : r[j] > 0.0f;
-                if (positive && w.lam[j] / r[j] < t1) t1 = w.lam[j] / r[j], l = j;
+                const bool positive = r[j] > 0.0f && (!dependent || rjj * rjj > detail::kDepTol2 * dd);
+                if (positive && (l < 0 || w.lam[j] * r_l < lam_l * r[j])) l = j, lam_l = w.lam[j], r_l = r[j];
             }
-            if (dependent) {
-                if (l < 0) {  // no active row can give way: the rows contradict each other
-                    status = QpStatus::Infeasible;
-                    break;
-                }
-                for (int j = 0; j < w.q; ++j) w.lam[j] = w.lam[j] - t1 * r[j] > 0.0f ? w.lam[j] - t1 * r[j] : 0.0f;
-                lam_p += t1;
-                w.drop(l);
-                ++it;
-                continue;
+            // Full step t2 = -slack / d2 puts x on the row (z^T a = d2); taken unless t1 < t2.
+            const bool full = !dependent && (l < 0 || !(lam_l * d2 < -s_pick * r_l));
+            if (dependent && l < 0) {  // no active row can give way: the rows contradict each other
+                status = QpStatus::Infeasible;
+                break;
             }
-            // Full step t2 makes the row's slack zero; z^T a = |d2|^2.
-            const float t2 = -s_pick / d2;
-            const bool full = !(l >= 0 && t1 < t2);
-            const float t = full ? t2 : t1;
-            for (int c = w.q; c < N; ++c) {
-                const float tc = t * d[c];
-                for (int i = 0; i < N; ++i) w.x[i] += tc * w.J[c][i];
+            const float t = full ? -s_pick / d2 : lam_l / r_l;
+            if (!dependent) {
+                FLEET_QP_UNROLL for (int i = 0; i < N; ++i) w.x[i] += t * z[i];
+                for (int i = 0; i < M; ++i) s[i] += t * (ds[i] * w.sc[i]);
+                s_pick += t * d2;
             }
-            for (int j = 0; j < w.q; ++j) w.lam[j] = w.lam[j] - t * r[j] > 0.0f ? w.lam[j] - t * r[j] : 0.0f;
+            FLEET_QP_UNROLL for (int j = 0; j < N; ++j) w.lam[j] = detail::pos_part(w.lam[j] - t * r[j]);
             lam_p += t;
             ++it;
             if (full) {
-                w.add(d, pick, lam_p);
-                added = true;
-            } else {
-                s_pick += t * d2;
-                w.drop(l);
+                w.add(d, d2, pick, lam_p);
+                break;
             }
+            w.drop(l);
         }
     }
 
-    // One step of iterative refinement on the active rows: x = u0 + steps carries an absolute
-    // error of eps |u0|, large against |u| when the constraints cancel most of u0.
-    if (status == QpStatus::Optimal && w.q > 0) w.refine();
-
-    // Report; a non-finite result (only possible when float overflows on extreme finite
-    // data) is InvalidInput with u = 0, never NaN.
-    float probe = 0.0f;
-    for (int k = 0; k < N; ++k) probe += w.x[k] - w.x[k];
-    for (int j = 0; j < w.q; ++j) probe += w.lam[j] * sc[w.act[j]] - w.lam[j] * sc[w.act[j]];
-    if (!(probe == 0.0f)) return out.status;
-    for (int k = 0; k < N; ++k) out.u(k) = w.x[k];
-    for (int j = 0; j < w.q; ++j) out.lambda(w.act[j]) = w.lam[j] * sc[w.act[j]];
-    out.active_mask = w.mask;
-    out.active_count = static_cast<std::uint8_t>(w.q);
-    out.iterations = static_cast<std::uint8_t>(it);
-    out.status = status;
-    if (status == QpStatus::Optimal) {
-        warm_mask_ = w.mask;
-        warm_rows_ = rows;
+    // One step of iterative refinement on the active rows, residuals from the original data:
+    // u = u0 + steps carries an absolute error of a few eps |u|_max (the largest iterate),
+    // large against |u| when the rows cancel most of u0. Not needed otherwise.
+    float xmax = 0.0f;
+    FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xmax = max_f(xmax, abs_f(w.x[k]));
+    if (status == QpStatus::Optimal && w.q > 0 && xscale > detail::kRefineRatio * xmax) {
+        float res[kN], v[kN], dl[kN];
+        w.active_residual(p, w.x, res);
+        w.forward_solve(res, v);
+        w.back_solve(v, dl);
+        w.step(v);
+        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) w.lam[j] = detail::pos_part(w.lam[j] + dl[j]);
     }
-    return status;
+
+    float lam_out[kN];
+    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) lam_out[j] = j < w.q ? w.lam[j] * w.sc[w.act[j]] : 0.0f;
+    return report(w.x, lam_out, w.act, w.q, w.mask, it, status);
 }
 
 }  // namespace fleet::planner::qp
+
+#undef FLEET_QP_UNROLL

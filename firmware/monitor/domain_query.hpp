@@ -1,0 +1,45 @@
+#pragma once
+// Z_D(j, env) of README §1.4 as a slot mask of the binder's layout: static domains are all
+// slots; a centre goes through the spatial index; `except` clears one slot.
+#include "monitor/compiled_spec.hpp"
+#include "monitor/location.hpp"
+#include "monitor/snapshot.hpp"
+#include "monitor/spatial_index.hpp"
+
+namespace fleet::monitor {
+
+inline void domain_members(const Domain& d, const SlotLayout& layout, const LocRef* env, const Snapshot& snap,
+                           const SpatialIndex& index, SlotMask& out) {
+    out = SlotMask{};
+    if (d.centre == CentreKind::None) {
+        out.fill(layout.size());
+    } else {
+        float cx = d.px_m;
+        float cy = d.py_m;
+        if (d.centre == CentreKind::Var) {
+            const Location& c = snap.at(env[d.centre_var]);
+            cx = c.x_m;
+            cy = c.y_m;
+        }
+        index.query(d.types, layout, cx, cy, d.d1_m, d.d2_m, out);
+    }
+    if (d.except_var != kNoVar) {
+        const int s = layout.slot_of(env[d.except_var]);
+        if (s >= 0) out.clear(static_cast<std::uint16_t>(s));
+    }
+}
+
+/// Calls f(slot) for every set bit, in increasing slot order.
+template <typename F>
+void for_each_slot(const SlotMask& m, F&& f) {
+    for (std::uint8_t w = 0; w < kMaskWords; ++w) {
+        std::uint32_t bits = m.word[w];
+        while (bits != 0) {
+            const std::uint32_t b = static_cast<std::uint32_t>(__builtin_ctz(bits));
+            f(static_cast<std::uint8_t>(w * 32u + b));
+            bits &= bits - 1u;
+        }
+    }
+}
+
+}  // namespace fleet::monitor

@@ -1,0 +1,513 @@
+// Online engine: a plan of stream nodes (README §2.2), evaluated tick by tick in post-order.
+//
+// A stream node at tick k emits rho for time t = k - d (d its horizon) for each of its
+// instances (one per tuple of locations bound by the spatial operators above it). A child
+// keeps its last ring_len outputs so a parent with a longer delay reads them aligned.
+// Subtrees without temporal operators are not streams: a Sample node evaluates them at the
+// current sample (instant_eval.hpp).
+#include "monitor/engine.hpp"
+
+#include "monitor/domain_query.hpp"
+#include "monitor/sliding_window.hpp"
+#include "monitor/spatial_ops.hpp"
+
+namespace fleet::monitor {
+namespace {
+
+constexpr std::uint32_t kForever = 0xFFFFFFFFu;
+
+std::uint32_t sat_add(std::uint32_t a, std::uint32_t b) { return a > kForever - b ? kForever : a + b; }
+std::uint32_t min_u(std::uint32_t a, std::uint32_t b) { return a < b ? a : b; }
+std::uint32_t max_u(std::uint32_t a, std::uint32_t b) { return a > b ? a : b; }
+float min_f(float a, float b) { return a < b ? a : b; }
+float max_f(float a, float b) { return a > b ? a : b; }
+
+std::uint32_t cells_for(std::uint64_t n) { return n > 0x7FFFFFFFull ? 0x7FFFFFFFu : static_cast<std::uint32_t>(n); }
+
+}  // namespace
+
+// ---------------------------------------------------------------- planning
+
+EngineStatus Engine::begin(const CompiledSpec& spec, const Population& pop, Cell* cells, std::uint32_t cell_count,
+                           EvalMode mode) {
+    ready_ = false;
+    finished_ = false;
+    samples_ = 0;
+    last_sample_ = 0;
+    stream_count_ = 0;
+    cells_required_ = 0;
+    spec_ = &spec;
+    pop_ = pop;
+    mode_ = mode;
+    for (auto& r : reports_) r = FormulaReport{};
+    for (auto& c : formula_cells_) c = 0;
+    if (spec.formula_count == 0 || !(spec.period_s > 0.0f)) return EngineStatus::BadSpec;
+    if (!pop.valid()) return EngineStatus::BadPopulation;
+    arena_.reset(cells, cell_count);
+
+    std::uint32_t scratch_off[kMaxNodes] = {};
+    for (std::uint16_t n = 0; n < spec.node_count; ++n) {
+        const Node& node = spec.nodes[n];
+        if (node.kind == NodeKind::Count || node.kind == NodeKind::Aggregate) {
+            layouts_[n] = SlotLayout(node.domain.types, pop);
+        }
+    }
+    for (std::uint8_t f = 0; f < spec.formula_count; ++f) {
+        const FormulaInfo& info = spec.formulas[f];
+        const std::uint32_t before = arena_.used();
+        for (std::uint16_t n = info.first_node; n <= info.root; ++n) {
+            if (spec.nodes[n].kind == NodeKind::Count) scratch_off[n] = arena_.take(layouts_[n].size());
+        }
+        const std::uint16_t no_binders[kMaxBinderDepth] = {};
+        const std::uint32_t need = mode == EvalMode::Anchored ? 0u : kForever;
+        status_ = EngineStatus::Ok;
+        if (!plan(info.root, no_binders, 0, need, roots_[f])) return status_;
+        streams_[roots_[f]].ring_len = 1;
+        allocate(streams_[roots_[f]]);
+        formula_cells_[f] = arena_.used() - before;
+    }
+    cells_required_ = arena_.used();
+    if (arena_.overflowed()) return EngineStatus::CellsTooFew;
+
+    for (std::uint16_t n = 0; n < spec.node_count; ++n) scratch_[n] = arena_.at(scratch_off[n]);
+    instant_.bind(spec_, layouts_, scratch_);
+    for (std::uint16_t i = 0; i < stream_count_; ++i) {
+        const Stream& s = streams_[i];
+        for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+            Cell* st = arena_.at(s.state_off + inst * s.state_stride);
+            if (s.kind == Kind::Eventually || s.kind == Kind::Always) {
+                MonoDeque(st, s.window, s.kind == Kind::Eventually).reset();
+            } else if (s.kind == Kind::Until) {
+                UntilWindow(st, s.window).reset();
+                MonoDeque(st + UntilWindow::cells(s.window), s.gwindow, false).reset();
+            }
+        }
+    }
+    ready_ = true;
+    return EngineStatus::Ok;
+}
+
+bool Engine::plan(std::uint16_t ast, const std::uint16_t* binders, std::uint8_t depth, std::uint32_t need,
+                  std::uint16_t& out) {
+    const Node& n = spec_->nodes[ast];
+    Stream s;
+    s.ast = ast;
+    s.depth = depth;
+    for (std::uint8_t d = 0; d < depth; ++d) s.binder[d] = binders[d];
+    s.delay = n.horizon;
+    s.need = need;
+    std::uint64_t instances = 1;
+    for (std::uint8_t d = 0; d < depth; ++d) instances *= layouts_[binders[d]].size();
+    if (instances > kMaxInstances) {
+        status_ = EngineStatus::TooManyInstances;
+        return false;
+    }
+    s.instances = static_cast<std::uint32_t>(instances);
+    std::uint8_t children = 0;
+    if (!n.temporal_below) {
+        s.kind = Kind::Sample;
+    } else {
+        switch (n.kind) {
+            case NodeKind::Not: s.kind = Kind::Not; children = 1; break;
+            case NodeKind::And: s.kind = Kind::And; children = 2; break;
+            case NodeKind::Or: s.kind = Kind::Or; children = 2; break;
+            case NodeKind::Eventually: s.kind = Kind::Eventually; children = 1; break;
+            case NodeKind::Always: s.kind = Kind::Always; children = 1; break;
+            case NodeKind::Until: s.kind = Kind::Until; children = 2; break;
+            case NodeKind::Count: s.kind = Kind::Count; children = 1; break;
+            default: s.kind = Kind::Sample; break;  // unreachable: leaves have no temporal operator below
+        }
+    }
+    const bool temporal = s.kind == Kind::Eventually || s.kind == Kind::Always || s.kind == Kind::Until;
+    const std::uint32_t child_need = temporal ? sat_add(need, n.b_ticks) : need;
+    if (s.kind == Kind::Count) {
+        std::uint16_t inner[kMaxBinderDepth] = {};
+        for (std::uint8_t d = 0; d < depth; ++d) inner[d] = binders[d];
+        inner[depth] = ast;
+        if (!plan(n.child[0], inner, static_cast<std::uint8_t>(depth + 1), need, s.child[0])) return false;
+    } else {
+        for (std::uint8_t c = 0; c < children; ++c) {
+            if (!plan(n.child[c], binders, depth, child_need, s.child[c])) return false;
+        }
+    }
+    if (temporal) {
+        const std::uint32_t width = n.b_ticks - n.a_ticks + 1u;
+        // F/G: the monotone deque never holds more than one entry per remaining output + 1.
+        s.window = s.kind == Kind::Until ? width : min_u(width, sat_add(need, 2));
+        s.gwindow = min_u(n.a_ticks + 1u, sat_add(need, 2));
+    }
+    if (stream_count_ >= kMaxNodes) {
+        status_ = EngineStatus::TooManyStreamNodes;
+        return false;
+    }
+    // Children's output rings: how far the parent reads behind their newest output.
+    std::uint32_t dmax = 0;
+    for (std::uint8_t c = 0; c < children; ++c) dmax = max_u(dmax, streams_[s.child[c]].delay);
+    for (std::uint8_t c = 0; c < children; ++c) {
+        Stream& cs = streams_[s.child[c]];
+        std::uint32_t lag = 0;
+        if (s.kind == Kind::Not || s.kind == Kind::And || s.kind == Kind::Or) lag = s.delay - cs.delay;
+        if (s.kind == Kind::Until) lag = dmax - cs.delay;
+        cs.ring_len = min_u(lag + 1u, sat_add(cs.need, 1));
+        allocate(cs);
+    }
+    out = stream_count_;
+    streams_[stream_count_++] = s;
+    return true;
+}
+
+void Engine::allocate(Stream& s) {
+    s.ring_off = arena_.take(cells_for(static_cast<std::uint64_t>(s.instances) * s.ring_len));
+    s.state_stride = 0;
+    if (s.kind == Kind::Eventually || s.kind == Kind::Always) s.state_stride = MonoDeque::cells(s.window);
+    if (s.kind == Kind::Until) s.state_stride = UntilWindow::cells(s.window) + MonoDeque::cells(s.gwindow);
+    s.state_off = arena_.take(cells_for(static_cast<std::uint64_t>(s.instances) * s.state_stride));
+    if (s.kind == Kind::Count) {
+        const Node& n = spec_->nodes[s.ast];
+        if (!n.domain.is_static()) {
+            s.mask_len = min_u(s.delay + 1u, sat_add(s.need, 1));
+            s.mask_off = arena_.take(cells_for(static_cast<std::uint64_t>(s.instances) * s.mask_len * kMaskWords));
+        }
+        s.aux_off = arena_.take(2u * layouts_[s.ast].size());
+    }
+}
+
+// ---------------------------------------------------------------- evaluation
+
+EngineStatus Engine::step(const Snapshot& snap) {
+    if (!ready_) return EngineStatus::NotReady;
+    if (finished_) return EngineStatus::Finished;
+    if (!(snap.population() == pop_)) {
+        ++rejected_samples_;
+        return EngineStatus::PopulationMismatch;
+    }
+    const std::uint32_t k = samples_;
+    last_sample_ = k;
+    ++samples_;
+    index_.build(snap);
+    tick(k, &snap);
+    publish(true);
+    return EngineStatus::Ok;
+}
+
+EngineStatus Engine::finish() {
+    if (!ready_) return EngineStatus::NotReady;
+    if (finished_) return EngineStatus::Ok;
+    finished_ = true;
+    if (samples_ > 0) {
+        std::uint32_t longest = 0;
+        for (std::uint8_t f = 0; f < spec_->formula_count; ++f) longest = max_u(longest, streams_[roots_[f]].delay);
+        const std::uint32_t end = sat_add(last_sample_, longest);
+        for (std::uint32_t k = samples_; k <= end && k != kForever; ++k) {
+            bool open = false;
+            for (std::uint8_t f = 0; f < spec_->formula_count; ++f) {
+                const Stream& r = streams_[roots_[f]];
+                if (r.next_out <= last_sample_ && r.next_out <= r.need) open = true;
+            }
+            if (!open) break;
+            tick(k, nullptr);
+            publish(false);
+        }
+    }
+    publish(false);
+    return EngineStatus::Ok;
+}
+
+void Engine::tick(std::uint32_t k, const Snapshot* snap) {
+    for (std::uint16_t i = 0; i < stream_count_; ++i) run(streams_[i], k, snap);
+}
+
+bool Engine::output_time(const Stream& s, std::uint32_t k, std::uint32_t& t) const {
+    if (k < s.delay) return false;
+    t = k - s.delay;
+    return t <= last_sample_ && t <= s.need;
+}
+
+bool Engine::input_time(const Stream& s, std::uint32_t k, std::uint32_t& t) const {
+    std::uint32_t d = 0;
+    const std::uint8_t children = s.kind == Kind::Until ? 2 : 1;
+    for (std::uint8_t c = 0; c < children; ++c) d = max_u(d, streams_[s.child[c]].delay);
+    if (k < d) return false;
+    t = k - d;
+    return t <= last_sample_ && t <= streams_[s.child[0]].need;
+}
+
+float& Engine::ring(const Stream& s, std::uint32_t inst, std::uint32_t t) const {
+    return arena_.at(s.ring_off + inst * s.ring_len + t % s.ring_len)->f;
+}
+
+void Engine::decode(const Stream& s, std::uint32_t inst, LocRef* env) const {
+    for (std::uint8_t d = s.depth; d-- > 0;) {
+        const SlotLayout& l = layouts_[s.binder[d]];
+        env[d] = l.at(static_cast<std::uint8_t>(inst % l.size()));
+        inst /= l.size();
+    }
+}
+
+void Engine::run(Stream& s, std::uint32_t k, const Snapshot* snap) {
+    std::uint32_t t = 0;
+    switch (s.kind) {
+        case Kind::Sample: {
+            if (snap == nullptr || k > s.need) return;
+            LocRef env[kMaxBinderDepth] = {};
+            for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+                decode(s, inst, env);
+                ring(s, inst, k) = instant_.eval(s.ast, env, *snap, index_);
+            }
+            s.next_out = k + 1;
+            return;
+        }
+        case Kind::Not:
+        case Kind::And:
+        case Kind::Or: {
+            if (!output_time(s, k, t)) return;
+            const Stream& c0 = streams_[s.child[0]];
+            for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+                const float a = ring(c0, inst, t);
+                float v = -a;
+                if (s.kind != Kind::Not) {
+                    const float b = ring(streams_[s.child[1]], inst, t);
+                    v = s.kind == Kind::And ? min_f(a, b) : max_f(a, b);
+                }
+                ring(s, inst, t) = v;
+            }
+            s.next_out = t + 1;
+            return;
+        }
+        case Kind::Eventually:
+        case Kind::Always: run_temporal(s, k); return;
+        case Kind::Until: run_until(s, k); return;
+        case Kind::Count: run_count(s, k, snap); return;
+    }
+}
+
+// rho(F[a,b] phi, t) = sup, rho(G[a,b] phi, t) = inf of rho(phi) over [t + a, t + b] (paper §2.2).
+void Engine::run_temporal(Stream& s, std::uint32_t k) {
+    const Node& n = spec_->nodes[s.ast];
+    const bool is_max = s.kind == Kind::Eventually;
+    const Stream& c = streams_[s.child[0]];
+    std::uint32_t in = 0;
+    if (input_time(s, k, in)) {
+        // Samples before a_ticks belong to no window; after need + b to none that is asked for.
+        if (in >= n.a_ticks && in <= sat_add(s.need, n.b_ticks)) {
+            const std::uint32_t last_start = sat_add(s.need, n.a_ticks);
+            for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+                MonoDeque dq(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
+                if (!dq.push(in, ring(c, inst, in), last_start)) ++window_overflows_;
+            }
+        }
+        s.next_in = in + 1;
+    }
+    std::uint32_t t = 0;
+    if (!output_time(s, k, t)) return;
+    for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+        MonoDeque dq(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
+        ring(s, inst, t) = dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();  // sup/inf of nothing
+        dq.drop_before(t + 1 + n.a_ticks);  // eagerly: the front is then the seen part of the next window
+    }
+    s.next_out = t + 1;
+}
+
+// rho(t) = min(G_[0,a] rho1 (t), U'(t + a)) with U' the until over [t + a, t + b] started at
+// t + a (min distributes over the max of the until), README §2.3.
+void Engine::run_until(Stream& s, std::uint32_t k) {
+    const Node& n = spec_->nodes[s.ast];
+    const Stream& c0 = streams_[s.child[0]];
+    const Stream& c1 = streams_[s.child[1]];
+    std::uint32_t in = 0;
+    if (input_time(s, k, in)) {
+        for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+            Cell* st = arena_.at(s.state_off + inst * s.state_stride);
+            UntilWindow w(st, s.window);
+            MonoDeque g(st + UntilWindow::cells(s.window), s.gwindow, false);
+            const float r1 = ring(c0, inst, in);
+            if (in < n.a_ticks) {
+                if (!g.push(in, r1, s.need)) ++window_overflows_;
+            } else if (in <= sat_add(s.need, n.b_ticks)) {
+                if (!w.push(r1, ring(c1, inst, in))) ++window_overflows_;
+            }
+        }
+        s.next_in = in + 1;
+    }
+    std::uint32_t t = 0;
+    if (!output_time(s, k, t)) return;
+    for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+        Cell* st = arena_.at(s.state_off + inst * s.state_stride);
+        UntilWindow w(st, s.window);
+        MonoDeque g(st + UntilWindow::cells(s.window), s.gwindow, false);
+        if (!w.empty() && !g.push(t + n.a_ticks, w.oldest_rho1(), s.need)) ++window_overflows_;  // rho1(t + a)
+        g.drop_before(t);
+        const float gv = g.empty() ? kPosInf : g.front();
+        const float uv = w.empty() ? kNegInf : w.query().r;
+        ring(s, inst, t) = min_f(gv, uv);
+        w.pop();
+        g.drop_before(t + 1);
+    }
+    s.next_out = t + 1;
+}
+
+// C^op_D phi (paper §2.2): min, max or Gamma over the members' rho(phi, t).
+void Engine::run_count(Stream& s, std::uint32_t k, const Snapshot* snap) {
+    const Node& n = spec_->nodes[s.ast];
+    const SlotLayout& layout = layouts_[s.ast];
+    const bool dynamic = !n.domain.is_static();
+    // Z_D is taken at the sample the operator is evaluated at (README §1.4): record it now,
+    // use it when the children's values for this time are final.
+    if (dynamic && snap != nullptr && k <= s.need) {
+        LocRef env[kMaxBinderDepth] = {};
+        for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+            decode(s, inst, env);
+            SlotMask m;
+            domain_members(n.domain, layout, env, *snap, index_, m);
+            Cell* dst = arena_.at(s.mask_off + (inst * s.mask_len + k % s.mask_len) * kMaskWords);
+            for (std::uint8_t w = 0; w < kMaskWords; ++w) dst[w].u = m.word[w];
+        }
+    }
+    std::uint32_t t = 0;
+    if (!output_time(s, k, t)) return;
+    const Stream& c = streams_[s.child[0]];
+    Cell* values = scratch_[s.ast];
+    for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+        SlotMask m;
+        if (dynamic) {
+            const Cell* src = arena_.at(s.mask_off + (inst * s.mask_len + t % s.mask_len) * kMaskWords);
+            for (std::uint8_t w = 0; w < kMaskWords; ++w) m.word[w] = src[w].u;
+        } else {
+            m.fill(layout.size());
+        }
+        std::uint16_t count = 0;
+        for_each_slot(m, [&](std::uint8_t slot) { values[count++].f = ring(c, inst * layout.size() + slot, t); });
+        ring(s, inst, t) = count_robustness(static_cast<CountOp>(n.op), n.param, values, count);
+    }
+    s.next_out = t + 1;
+}
+
+// ---------------------------------------------------------------- bounds (README §2.5)
+
+Interval Engine::value_or_bound(std::uint16_t child, std::uint32_t inst, std::uint32_t t) const {
+    const Stream& c = streams_[child];
+    if (t < c.next_out) {
+        const float v = ring(c, inst, t);
+        return Interval{v, v};
+    }
+    return bound(c, inst);
+}
+
+Interval Engine::bound(const Stream& s, std::uint32_t inst) const {
+    const std::uint32_t t = s.next_out;
+    switch (s.kind) {
+        case Kind::Sample: return Interval{kNegInf, kPosInf};
+        case Kind::Not: {
+            const Interval c = value_or_bound(s.child[0], inst, t);
+            return Interval{-c.hi, -c.lo};
+        }
+        case Kind::And:
+        case Kind::Or: {
+            const Interval a = value_or_bound(s.child[0], inst, t);
+            const Interval b = value_or_bound(s.child[1], inst, t);
+            if (s.kind == Kind::And) return Interval{min_f(a.lo, b.lo), min_f(a.hi, b.hi)};
+            return Interval{max_f(a.lo, b.lo), max_f(a.hi, b.hi)};
+        }
+        case Kind::Eventually:
+        case Kind::Always: {
+            const Node& n = spec_->nodes[s.ast];
+            const bool is_max = s.kind == Kind::Eventually;
+            MonoDeque dq(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
+            // Seen part [t + a, next_in): the deque front. Unseen part [max(t + a, next_in), t + b]:
+            // the child's next value (its own bounds) and, before it, nothing known.
+            const float seen = dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();
+            const std::uint32_t q = s.next_in;
+            const bool in_window = q >= t + n.a_ticks && q <= t + n.b_ticks;
+            const bool only = in_window && q == t + n.b_ticks;
+            const Interval c = in_window ? value_or_bound(s.child[0], inst, q) : Interval{kNegInf, kPosInf};
+            if (is_max) return Interval{max_f(seen, c.lo), only ? max_f(seen, c.hi) : kPosInf};
+            return Interval{only ? min_f(seen, c.lo) : kNegInf, min_f(seen, c.hi)};
+        }
+        case Kind::Until: return bound_until(s, inst);
+        case Kind::Count: return bound_count(s, inst);
+    }
+    return Interval{kNegInf, kPosInf};
+}
+
+Interval Engine::bound_until(const Stream& s, std::uint32_t inst) const {
+    const Node& n = spec_->nodes[s.ast];
+    const std::uint32_t t = s.next_out;
+    const std::uint32_t q = s.next_in;  // first aligned time whose inputs are not consumed
+    Cell* st = arena_.at(s.state_off + inst * s.state_stride);
+    const UntilWindow w(st, s.window);
+    const MonoDeque g(st + UntilWindow::cells(s.window), s.gwindow, false);
+    const UntilSummary p = w.empty() ? UntilSummary{} : w.query();  // seen part of [t + a, t + b]
+    float g_seen = g.empty() ? kPosInf : g.front();                 // rho1 on [t, t + a) seen
+    if (!w.empty()) g_seen = min_f(g_seen, w.oldest_rho1());        // rho1(t + a)
+    Interval gi{g_seen, g_seen};
+    if (t + n.a_ticks == q) {
+        const Interval r1 = value_or_bound(s.child[0], inst, q);
+        gi = Interval{min_f(g_seen, r1.lo), min_f(g_seen, r1.hi)};
+    } else if (t + n.a_ticks > q) {
+        gi = Interval{kNegInf, g_seen};
+    }
+    Interval ri{p.r, max_f(p.r, p.m)};  // R = max(R_P, min(M_P, R_Q)), R_Q unknown
+    if (q >= t + n.a_ticks && q == t + n.b_ticks) {
+        const Interval r1 = value_or_bound(s.child[0], inst, q);
+        const Interval r2 = value_or_bound(s.child[1], inst, q);
+        ri = Interval{max_f(p.r, min_f(p.m, min_f(r1.lo, r2.lo))), max_f(p.r, min_f(p.m, min_f(r1.hi, r2.hi)))};
+    }
+    return Interval{min_f(gi.lo, ri.lo), min_f(gi.hi, ri.hi)};
+}
+
+Interval Engine::bound_count(const Stream& s, std::uint32_t inst) const {
+    const Node& n = spec_->nodes[s.ast];
+    const std::uint32_t t = s.next_out;
+    if (samples_ == 0 || t > last_sample_) return Interval{kNegInf, kPosInf};  // Z_D(t) not sampled yet
+    const SlotLayout& layout = layouts_[s.ast];
+    SlotMask m;
+    if (!n.domain.is_static()) {
+        const Cell* src = arena_.at(s.mask_off + (inst * s.mask_len + t % s.mask_len) * kMaskWords);
+        for (std::uint8_t w = 0; w < kMaskWords; ++w) m.word[w] = src[w].u;
+    } else {
+        m.fill(layout.size());
+    }
+    Cell* lo = arena_.at(s.aux_off);
+    Cell* hi = lo + layout.size();
+    std::uint16_t count = 0;
+    for_each_slot(m, [&](std::uint8_t slot) {
+        const Interval b = value_or_bound(s.child[0], inst * layout.size() + slot, t);
+        lo[count].f = b.lo;
+        hi[count].f = b.hi;
+        ++count;
+    });
+    const CountOp op = static_cast<CountOp>(n.op);
+    return Interval{count_robustness(op, n.param, lo, count), count_robustness(op, n.param, hi, count)};
+}
+
+void Engine::publish(bool online) {
+    for (std::uint8_t f = 0; f < spec_->formula_count; ++f) {
+        const Stream& r = streams_[roots_[f]];
+        FormulaReport& rep = reports_[f];
+        while (rep.final_count < r.next_out) {  // at most one new output per tick
+            const std::uint32_t t = rep.final_count;
+            const float v = ring(r, 0, t);
+            rep.last_final = v;
+            ++rep.final_count;
+            if (t == 0) {
+                rep.rho0_final = true;
+                rep.rho0 = v;
+                const Verdict final_verdict = v >= 0.0f ? Verdict::Satisfied : Verdict::Violated;
+                if (rep.verdict == Verdict::Pending) rep.decided_at = samples_;
+                rep.verdict = final_verdict;
+            }
+            if (sink_ != nullptr) sink_(sink_context_, f, t, v);
+        }
+        rep.pending = online && r.next_out <= r.need;
+        if (!rep.pending) continue;
+        rep.pending_time = r.next_out;
+        rep.bounds = bound(r, 0);
+        if (rep.pending_time == 0 && rep.verdict == Verdict::Pending) {
+            if (rep.bounds.lo >= 0.0f) rep.verdict = Verdict::Satisfied;
+            if (rep.bounds.hi < 0.0f) rep.verdict = Verdict::Violated;
+            if (rep.verdict != Verdict::Pending) rep.decided_at = samples_;
+        }
+    }
+}
+
+}  // namespace fleet::monitor

@@ -1,0 +1,172 @@
+#pragma once
+// Online SaSTL engine (README §2): evaluates every formula of a compiled spec sample by
+// sample, with the semantics of README §1, no allocation after begin() and none inside it
+// (state lives in caller cells).
+//
+// Timing. Formula phi has horizon H (README §1.6): rho(phi, j) is final — emitted through the
+// sink and in report() — when sample j + H has been stepped. Until then report() carries
+// bounds lower <= rho(phi, j*) <= upper for the earliest pending j*, and the verdict on
+// rho(phi, 0) is decided early when lower >= 0 or upper < 0. finish() ends the trace: the
+// still-open times are evaluated over the truncated windows (README §1.6).
+//
+// Modes. Stream computes rho(phi, j) for every j (the stream a temporal-logic monitor
+// publishes). Anchored computes only rho(phi, 0), the spec's robustness (what Algorithm 1
+// returns); windows then shrink to what that one value needs (a root F[0, t_c] keeps O(1)
+// state instead of t_c / T samples).
+//
+// Cost per sample: O(sum over stream nodes of instances) amortised, plus the instantaneous
+// subtrees (predicates x domain members, domains through the 2-d tree). Memory: see
+// README §3 and cells_of_formula().
+#include <cstdint>
+
+#include "monitor/cell.hpp"
+#include "monitor/compiled_spec.hpp"
+#include "monitor/instant_eval.hpp"
+#include "monitor/limits.hpp"
+#include "monitor/location.hpp"
+#include "monitor/snapshot.hpp"
+#include "monitor/spatial_index.hpp"
+
+namespace fleet::monitor {
+
+enum class EngineStatus : std::uint8_t {
+    Ok,
+    NotReady,            ///< step()/finish() before a successful begin()
+    BadSpec,             ///< empty spec or period not positive
+    BadPopulation,       ///< a count above kMaxPerType
+    PopulationMismatch,  ///< step(): the snapshot's population differs from begin()'s (sample rejected)
+    TooManyStreamNodes,  ///< more stream nodes than kMaxNodes
+    TooManyInstances,    ///< a node under binders needs more than kMaxInstances instances
+    CellsTooFew,         ///< the caller's cells cannot hold the state (cells_required() says how many)
+    Finished,            ///< step() after finish()
+};
+
+enum class EvalMode : std::uint8_t { Stream, Anchored };
+
+enum class Verdict : std::uint8_t { Pending, Satisfied, Violated };
+
+struct Interval {
+    float lo;
+    float hi;
+};
+
+/// What the engine knows about one formula after the last step()/finish().
+struct FormulaReport {
+    std::uint32_t final_count = 0;  ///< rho(phi, j) is final for j < final_count
+    float last_final = 0.0f;        ///< rho(phi, final_count - 1)
+    bool pending = false;           ///< some j >= final_count is still open
+    std::uint32_t pending_time = 0; ///< j*: earliest open time (ticks)
+    Interval bounds{0.0f, 0.0f};    ///< lower <= rho(phi, j*) <= upper
+    Verdict verdict = Verdict::Pending;  ///< rho(phi, 0) >= 0 ?
+    bool rho0_final = false;        ///< rho(phi, 0) is known exactly
+    float rho0 = 0.0f;              ///< rho(phi, 0) when rho0_final
+    std::uint32_t decided_at = 0;   ///< samples stepped when the verdict left Pending
+};
+
+/// Receives every final rho(phi, j), in order of j per formula. Plain function pointer: no
+/// std::function, no allocation.
+using OutputSink = void (*)(void* context, std::uint8_t formula, std::uint32_t time, float robustness);
+
+class Engine {
+public:
+    /// Plans the evaluation of `spec` (kept by pointer: it must outlive the engine) for the
+    /// population and carves the state out of `cells`. Cost O(nodes + instances).
+    EngineStatus begin(const CompiledSpec& spec, const Population& pop, Cell* cells, std::uint32_t cell_count,
+                       EvalMode mode = EvalMode::Stream);
+    /// One sample (the next j). A rejected sample (population mismatch) is counted and does
+    /// not advance time.
+    EngineStatus step(const Snapshot& snap);
+    /// Ends the trace and evaluates all open times over truncated windows (README §1.6).
+    /// O(H x stream nodes) once.
+    EngineStatus finish();
+
+    void set_sink(OutputSink sink, void* context) {
+        sink_ = sink;
+        sink_context_ = context;
+    }
+    std::uint8_t formula_count() const { return spec_ != nullptr ? spec_->formula_count : 0; }
+    const FormulaReport& report(std::uint8_t f) const { return reports_[f < kMaxFormulas ? f : 0]; }
+    std::uint32_t samples() const { return samples_; }
+    bool finished() const { return finished_; }
+
+    /// Cells the last begin() needed (also when it failed with CellsTooFew).
+    std::uint32_t cells_required() const { return cells_required_; }
+    /// Cells of formula f's state.
+    std::uint32_t cells_of_formula(std::uint8_t f) const { return formula_cells_[f < kMaxFormulas ? f : 0]; }
+    std::uint16_t stream_node_count() const { return stream_count_; }
+
+    std::uint32_t rejected_samples() const { return rejected_samples_; }
+    /// Internal consistency counter: a window push beyond its planned capacity (never expected).
+    std::uint32_t window_overflows() const { return window_overflows_; }
+
+private:
+    enum class Kind : std::uint8_t { Sample, Not, And, Or, Eventually, Always, Until, Count };
+
+    struct Stream {
+        Kind kind = Kind::Sample;
+        std::uint16_t ast = 0;                 ///< compiled node
+        std::uint16_t child[2] = {0, 0};       ///< stream nodes
+        std::uint8_t depth = 0;                ///< binders in its context
+        std::uint16_t binder[kMaxBinderDepth] = {};  ///< compiled Count nodes of the context, outermost first
+        std::uint32_t delay = 0;               ///< d = H(ast)
+        std::uint32_t need = 0;                ///< last output time ever needed
+        std::uint32_t instances = 0;
+        std::uint32_t ring_len = 1;            ///< outputs kept per instance (alignment for the parent)
+        std::uint32_t ring_off = 0;
+        std::uint32_t state_off = 0;           ///< per-instance window state
+        std::uint32_t state_stride = 0;
+        std::uint32_t window = 0;              ///< F/G deque, U two-stack capacity
+        std::uint32_t gwindow = 0;             ///< U: capacity of the deque of min rho1 on [t, t + a]
+        std::uint32_t mask_off = 0;            ///< Count with a dynamic domain: member masks per time
+        std::uint32_t mask_len = 0;
+        std::uint32_t aux_off = 0;             ///< Count: lower/upper bound scratch (2 x slots)
+        std::uint32_t next_out = 0;            ///< outputs produced (times 0..next_out-1)
+        std::uint32_t next_in = 0;             ///< F/G/U: aligned inputs consumed
+    };
+
+    // planning
+    bool plan(std::uint16_t ast, const std::uint16_t* binders, std::uint8_t depth, std::uint32_t need,
+              std::uint16_t& out);
+    void allocate(Stream& s);
+    // evaluation
+    void tick(std::uint32_t k, const Snapshot* snap);
+    void run(Stream& s, std::uint32_t k, const Snapshot* snap);
+    void run_temporal(Stream& s, std::uint32_t k);
+    void run_until(Stream& s, std::uint32_t k);
+    void run_count(Stream& s, std::uint32_t k, const Snapshot* snap);
+    bool output_time(const Stream& s, std::uint32_t k, std::uint32_t& t) const;
+    bool input_time(const Stream& s, std::uint32_t k, std::uint32_t& t) const;
+    float& ring(const Stream& s, std::uint32_t inst, std::uint32_t t) const;
+    void decode(const Stream& s, std::uint32_t inst, LocRef* env) const;
+    Interval bound(const Stream& s, std::uint32_t inst) const;
+    Interval value_or_bound(std::uint16_t child, std::uint32_t inst, std::uint32_t t) const;
+    Interval bound_until(const Stream& s, std::uint32_t inst) const;
+    Interval bound_count(const Stream& s, std::uint32_t inst) const;
+    void publish(bool online);
+
+    const CompiledSpec* spec_ = nullptr;
+    Population pop_{};
+    EvalMode mode_ = EvalMode::Stream;
+    CellArena arena_;
+    Stream streams_[kMaxNodes];
+    std::uint16_t stream_count_ = 0;
+    std::uint16_t roots_[kMaxFormulas] = {};
+    SlotLayout layouts_[kMaxNodes];  ///< per compiled spatial node, for this population
+    Cell* scratch_[kMaxNodes] = {};  ///< per compiled Count node: member values
+    InstantEval instant_;
+    SpatialIndex index_;
+    FormulaReport reports_[kMaxFormulas];
+    std::uint32_t formula_cells_[kMaxFormulas] = {};
+    std::uint32_t cells_required_ = 0;
+    std::uint32_t samples_ = 0;
+    std::uint32_t last_sample_ = 0;  ///< index of the last stepped sample (valid when samples_ > 0)
+    EngineStatus status_ = EngineStatus::Ok;  ///< planning failure reason
+    bool ready_ = false;
+    bool finished_ = false;
+    OutputSink sink_ = nullptr;
+    void* sink_context_ = nullptr;
+    std::uint32_t rejected_samples_ = 0;
+    std::uint32_t window_overflows_ = 0;
+};
+
+}  // namespace fleet::monitor

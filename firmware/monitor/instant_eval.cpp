@@ -1,0 +1,54 @@
+#include "monitor/instant_eval.hpp"
+
+#include "monitor/domain_query.hpp"
+#include "monitor/expr_eval.hpp"
+#include "monitor/spatial_ops.hpp"
+
+namespace fleet::monitor {
+
+float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, const SpatialIndex& index) const {
+    const Node& node = spec_->nodes[n];
+    switch (node.kind) {
+        case NodeKind::True: return kPosInf;
+        case NodeKind::False: return kNegInf;
+        case NodeKind::Pred: return eval_expr(*spec_, node.expr, snap, env);
+        case NodeKind::Not: return -eval(node.child[0], env, snap, index);
+        case NodeKind::And: {
+            const float a = eval(node.child[0], env, snap, index);
+            const float b = eval(node.child[1], env, snap, index);
+            return a < b ? a : b;
+        }
+        case NodeKind::Or: {
+            const float a = eval(node.child[0], env, snap, index);
+            const float b = eval(node.child[1], env, snap, index);
+            return a > b ? a : b;
+        }
+        case NodeKind::Count: {
+            const SlotLayout& layout = layouts_[n];
+            SlotMask members;
+            domain_members(node.domain, layout, env, snap, index, members);
+            Cell* values = scratch_[n];
+            std::uint16_t count = 0;
+            for_each_slot(members, [&](std::uint8_t s) {
+                env[node.depth] = layout.at(s);
+                values[count++].f = eval(node.child[0], env, snap, index);
+            });
+            return count_robustness(static_cast<CountOp>(node.op), node.param, values, count);
+        }
+        case NodeKind::Aggregate: {
+            const SlotLayout& layout = layouts_[n];
+            SlotMask members;
+            domain_members(node.domain, layout, env, snap, index, members);
+            const float c = eval_expr(*spec_, node.expr2, snap, env);  // outer environment
+            AggregateAcc acc;
+            for_each_slot(members, [&](std::uint8_t s) {
+                env[node.depth] = layout.at(s);
+                acc.add(eval_expr(*spec_, node.expr, snap, env));
+            });
+            return aggregate_robustness(static_cast<AggOp>(node.op), node.ge, acc, c);
+        }
+        default: return kNegInf;  // temporal nodes are streams, never evaluated here
+    }
+}
+
+}  // namespace fleet::monitor

@@ -1,0 +1,34 @@
+#pragma once
+// Evaluation of a formula subtree without temporal operators at the current sample (the
+// predicates, Boolean connectives and spatial operators of README §1.3-1.4). Recursive over
+// the compiled nodes, depth <= kMaxFormulaDepth (checked by the loader). Spatial operators
+// take their domain from the spatial index and write their variable into env[depth].
+// Cost: O(nodes x members) of the subtree.
+#include <cstdint>
+
+#include "monitor/cell.hpp"
+#include "monitor/compiled_spec.hpp"
+#include "monitor/location.hpp"
+#include "monitor/snapshot.hpp"
+#include "monitor/spatial_index.hpp"
+
+namespace fleet::monitor {
+
+class InstantEval {
+public:
+    /// layouts[i] and scratch[i] (cells of kind Count nodes, >= their slot count) per node.
+    void bind(const CompiledSpec* spec, const SlotLayout* layouts, Cell* const* scratch) {
+        spec_ = spec;
+        layouts_ = layouts;
+        scratch_ = scratch;
+    }
+    /// rho of node `n` (no temporal operator below it) with variables env[0..depth).
+    float eval(std::uint16_t n, LocRef* env, const Snapshot& snap, const SpatialIndex& index) const;
+
+private:
+    const CompiledSpec* spec_ = nullptr;
+    const SlotLayout* layouts_ = nullptr;
+    Cell* const* scratch_ = nullptr;
+};
+
+}  // namespace fleet::monitor

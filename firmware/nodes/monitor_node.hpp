@@ -1,0 +1,141 @@
+#pragma once
+// Monitor node (paper §3.3, Algorithm 1; DESIGN §1): listens to the mission's frames,
+// builds one SaSTL sample per tick in fixed buffers, steps the online engine on it, and
+// publishes the robustness of every formula each tick, the final report at the end, and -
+// in monitored mode - advice to UGVs whose obstacle margin runs low (Table 2).
+//
+// Sample k pairs the vehicle states of tick k (before SYNC(k)) with the UAV centroids the
+// UAVs computed from them (sent after SYNC(k)), so it is taken at SYNC(k+1): the monitor
+// runs one tick behind the fleet. Signals and obstacles are the mission's (configuration),
+// targets come from the handoffs.
+//
+// Stale or missing data: a value is held for at most kHoldTicks ticks; beyond that the
+// sample is not trustworthy and every formula's verdict becomes "unknown" for the rest of
+// the run (robustness still published, marked unknown) - never a wrong number passed as good.
+//
+// Per tick it sends, for each formula, MON_Robustness (aggregate, agent 63) with the
+// engine's bounds [lower, upper] on the formula's robustness rho(phi, 0), then MON_Status
+// last (the time master waits for it, DESIGN §6). On the SYNC that ends the mission it
+// closes the trace and sends one MON_Verdict per formula.
+#include <cstdint>
+
+#include "core/codec_status.hpp"
+#include "core/e2e.hpp"
+#include "core/inbox.hpp"
+#include "core/step_stats.hpp"
+#include "fleet_can/codecs.hpp"
+#include "hal/can_port.hpp"
+#include "hal/clock.hpp"
+#include "monitor/compiled_spec.hpp"
+#include "monitor/engine.hpp"
+#include "monitor/snapshot.hpp"
+#include "nodes/frame_tx.hpp"
+
+namespace fleet::nodes {
+
+/// The mission's signals and obstacles are inputs of the monitor (Algorithm 1's inputs):
+/// it checks the fleet against the mission plan, not against what the fleet detected.
+struct MonitoredSignal {
+    float x_m = 0.0f, y_m = 0.0f, sigma_m = 1.0f;
+};
+struct MonitoredObstacle {
+    float x_m = 0.0f, y_m = 0.0f, radius_m = 1.0f, vel_x_mps = 0.0f, vel_y_mps = 0.0f;  ///< centre at t = 0
+};
+
+struct MonitorNodeConfig {
+    static constexpr std::uint8_t kMaxSignals = 16;
+    static constexpr std::uint8_t kMaxObstacles = 16;
+    std::uint8_t uavs = 20;
+    std::uint8_t ugvs = 20;
+    std::uint8_t signals = 0;
+    std::uint8_t obstacles = 0;
+    MonitoredSignal signal[kMaxSignals];
+    MonitoredObstacle obstacle[kMaxObstacles];
+    bool monitored = true;       ///< false: baseline, watch only
+    float warning_level_m = 0.5f;  ///< advise a UGV whose obstacle clearance (phi3, per UGV) is below this
+    float advice_margin_m = 0.5f;  ///< MarginAdd of the advice
+    float advice_gamma_scale = 0.5f;
+};
+
+struct MonitorNodeCounters {
+    std::uint32_t samples = 0;
+    std::uint32_t stale_values = 0;    ///< values held because no fresh frame came for the tick
+    std::uint32_t unknown_since = 0;   ///< sample index from which verdicts are unknown (0: never)
+    std::uint32_t advice_sent = 0;
+    std::uint32_t engine_rejects = 0;  ///< samples the engine refused
+};
+
+class MonitorNode {
+public:
+    static constexpr std::uint32_t kCells = 16384;  ///< engine state (64 KB); anchored mode needs far less
+    static constexpr std::uint8_t kHoldTicks = 5;
+
+    /// `spec` must outlive the node. begin_status() tells whether the engine accepted it.
+    MonitorNode(const MonitorNodeConfig& config, const monitor::CompiledSpec& spec, hal::CanPort& port,
+                const hal::Clock& cpu_clock);
+
+    void on_frame(const hal::CanFrame& frame);
+
+    monitor::EngineStatus begin_status() const { return begin_status_; }
+    const monitor::Engine& engine() const { return engine_; }
+    const core::RejectCounters& rejects() const { return rejects_; }
+    const MonitorNodeCounters& counters() const { return counters_; }
+    const core::StepStats& step_stats() const { return step_stats_; }
+    const TxCounters& tx_counters() const { return tx_; }
+    bool finished() const { return finished_; }
+
+private:
+    void on_sync(const can::SimSync& sync);
+    void take_sample(std::uint32_t sample_tick);
+    void remember_states(std::uint32_t tick);
+    void publish(bool final_report);
+    void advise(std::uint32_t tick);
+    template <class Msg>
+    void send(Msg& msg, core::AliveCounterTx& counter) {
+        send_frame(port_, msg, 0, counter, tx_);
+    }
+
+    MonitorNodeConfig config_;
+    const monitor::CompiledSpec& spec_;
+    hal::CanPort& port_;
+    const hal::Clock& cpu_clock_;
+    monitor::Engine engine_;
+    monitor::EngineStatus begin_status_;
+    monitor::Population population_;
+    monitor::Snapshot snapshot_;
+
+    core::Inbox<can::SimSync> sync_in_;
+    core::Inbox<can::UavState> uav_in_;
+    core::Inbox<can::UgvState> ugv_in_;
+    core::Inbox<can::UavCentroid> centroid_in_;
+    core::Inbox<can::UavHandoff> handoff_in_;
+    core::RejectCounters rejects_;
+
+    // Tick-k states kept until their centroids arrive (sample k is taken at SYNC(k+1)).
+    float uav_x_[can::UavState::kInstances] = {}, uav_y_[can::UavState::kInstances] = {};
+    float ugv_x_[can::UgvState::kInstances] = {}, ugv_y_[can::UgvState::kInstances] = {};
+    std::uint8_t uav_age_[can::UavState::kInstances] = {};   ///< ticks since a fresh state / centroid
+    std::uint8_t cen_age_[can::UavState::kInstances] = {};
+    std::uint8_t ugv_age_[can::UgvState::kInstances] = {};
+    float cen_x_[can::UavState::kInstances] = {}, cen_y_[can::UavState::kInstances] = {};
+    bool has_states_ = false;
+    std::uint32_t states_tick_ = 0;
+
+    bool has_target_[can::UgvState::kInstances] = {};
+    float target_x_[can::UgvState::kInstances] = {}, target_y_[can::UgvState::kInstances] = {};
+    std::uint8_t advice_level_[can::UgvState::kInstances] = {};
+
+    bool unknown_ = false;
+    bool finished_ = false;
+    std::uint32_t tick_ = 0;
+    float tick_period_s_ = 0.1f;
+    std::uint8_t phase_ = 0;
+
+    core::AliveCounterTx robustness_tx_, verdict_tx_, advice_tx_, status_tx_;
+    core::StepStats step_stats_;
+    MonitorNodeCounters counters_;
+    TxCounters tx_;
+    monitor::Cell cells_[kCells];
+};
+
+}  // namespace fleet::nodes

@@ -1,0 +1,80 @@
+// fleet_monitor --scenario FILE [--spec specs/phi.sastl] [--iface vcan0] [--ready-file PATH]
+// The SaSTL monitor node as its own process on a SocketCAN bus (hears every frame);
+// exits after its final report.
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/cli_args.hpp"
+#include "apps/node_params.hpp"
+#include "hal/linux/posix_clock.hpp"
+#include "hal/linux/socketcan_port.hpp"
+#include "scenario/mission_spec.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace fleet;
+    const sim::CliArgs args(argc, argv);
+    const std::string scenario_path = args.get("--scenario");
+    const std::string spec_path = args.get("--spec", (std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl").c_str());
+    sim::Scenario s;
+    std::string error;
+    if (scenario_path.empty()) {
+        std::fprintf(stderr, "usage: fleet_monitor --scenario FILE [--spec FILE] [--iface vcan0] [--ready-file PATH]\n");
+        return 2;
+    }
+    auto spec = std::make_unique<monitor::CompiledSpec>();
+    std::vector<std::string> names;
+    if (!sim::load_scenario(scenario_path, s, error) || !sim::load_mission_spec(spec_path, s, *spec, names, error)) {
+        std::fprintf(stderr, "fleet_monitor: %s\n", error.c_str());
+        return 2;
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    hal::lnx::PosixClock clock;
+    hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
+    port.set_receive_buffer_bytes(32u << 20);
+    auto node = std::make_unique<nodes::MonitorNode>(sim::monitor_config(s), *spec, port, clock);
+    if (node->begin_status() != monitor::EngineStatus::Ok) {
+        std::fprintf(stderr, "fleet_monitor: the engine refused the spec (status %d)\n",
+                     static_cast<int>(node->begin_status()));
+        return 2;
+    }
+    if (!port.open()) {
+        std::fprintf(stderr, "fleet_monitor: %s\n", port.last_error());
+        return 2;
+    }
+    const std::string ready = args.get("--ready-file");
+    if (!ready.empty()) {
+        std::FILE* r = std::fopen(ready.c_str(), "w");
+        if (r != nullptr) std::fclose(r);
+    }
+    hal::CanFrame f;
+    while (!g_stop && !node->finished()) {
+        const hal::CanStatus st = port.receive_until(f, clock.now_ns() + 60 * hal::kNsPerS);
+        if (st == hal::CanStatus::Timeout) {
+            std::fprintf(stderr, "fleet_monitor: no frame for 60 s, giving up\n");
+            return 3;
+        }
+        if (st == hal::CanStatus::Ok) node->on_frame(f);
+    }
+    for (std::uint8_t k = 0; k < node->engine().formula_count(); ++k) {
+        const monitor::FormulaReport& r = node->engine().report(k);
+        std::printf("fleet_monitor: %-16s robustness %10.4f %s\n", names[k].c_str(),
+                    static_cast<double>(r.rho0_final ? r.rho0 : r.bounds.lo),
+                    node->counters().unknown_since ? "unknown"
+                    : r.verdict == monitor::Verdict::Satisfied ? "satisfied"
+                    : r.verdict == monitor::Verdict::Violated  ? "violated"
+                                                               : "open");
+    }
+    std::printf("fleet_monitor: %u samples, %u stale values, %u advice frames, %u rejected frames, max tick %.1f us\n",
+                node->counters().samples, node->counters().stale_values, node->counters().advice_sent,
+                node->rejects().total(), static_cast<double>(node->step_stats().max_ns()) / 1e3);
+    return g_stop ? 130 : 0;
+}

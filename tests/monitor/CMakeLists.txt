@@ -1,0 +1,26 @@
+# SaSTL monitor (firmware/monitor): the online engine against an independent offline
+# reference, parser diagnostics, spatial index and sliding windows against brute force,
+# phi1..phi4 of specs/ over synthetic missions, allocations per sample.
+
+# The reference evaluator: its own parser and plain recursion in double (README §1).
+add_library(fleet_monitor_reference STATIC
+    reference/ref_parser.cpp
+    reference/ref_eval.cpp)
+target_include_directories(fleet_monitor_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/reference)
+target_compile_options(fleet_monitor_reference PRIVATE -Wall -Wextra -Wshadow)
+
+# Trace/formula generators and the engine harness shared by the tests.
+add_library(fleet_monitor_testkit STATIC
+    harness.cpp
+    generators.cpp
+    mission.cpp)
+target_include_directories(fleet_monitor_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fleet_monitor_testkit PUBLIC fleet_firmware fleet_monitor_reference)
+target_compile_options(fleet_monitor_testkit PRIVATE -Wall -Wextra -Wshadow)
+target_compile_definitions(fleet_monitor_testkit PUBLIC FLEET_SPECS_DIR="${PROJECT_SOURCE_DIR}/specs")
+
+foreach(name parser semantics windows agreement missions verdicts allocation)
+    fleet_add_cpputest(test_monitor_${name} LABEL monitor
+        SOURCES test_${name}.cpp
+        LIBS fleet_monitor_testkit)
+endforeach()

@@ -1,0 +1,179 @@
+// bench_qp: solve time of the UGV-shaped dense QP (firmware/planner/qp/dense_qp.hpp),
+// N = 3 (u_x, u_y, delta), H = diag(2, 2, 200), f = (-2 u_nom, 0):
+//   M = 8:  3 obstacle CBF rows g_j'u_xy + delta >= -gamma h_j, velocity box (4 rows), delta >= 0
+//   M = 16: the same plus 8 hard inter-vehicle rows g_k'u_xy >= -gamma h_k
+// on 4096 pre-generated instances, cycled: "independent" (seeded random, unrelated to each
+// other) or "smooth" (a periodic trajectory of 4096 control steps: u_nom turning, obstacles
+// and neighbours drifting past), each solved cold (warm_start = false) or warm.
+// Every solve is timed on its own with std::chrono::steady_clock (manual time, so the
+// reported mean is the mean of those samples, clock overhead of a few tens of ns included);
+// counters: p50_ns, p99_ns, max_ns of the per-solve times, mean_iterations (active-set
+// changes per solve) and optimal (fraction of solves with status Optimal).
+//   bench_qp [--benchmark_format=json]
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "planner/qp/dense_qp.hpp"
+
+using namespace fleet::planner::qp;
+
+namespace {
+
+constexpr int kInstances = 4096;  // a power of two: the cycle index is masked
+constexpr float kUmax = 1.5f;
+constexpr float kGamma = 1.0f;
+constexpr double kTwoPi = 6.283185307179586;
+
+struct UgvParams {
+    float unom[2];
+    float obs_g[3][2];
+    float obs_h[3];
+    float veh_g[8][2];
+    float veh_h[8];
+};
+
+template <int M>
+QpProblem<3, M> build(const UgvParams& q) {
+    static_assert(M == 8 || M == 16, "3 CBF rows + box + delta, optionally 8 inter-vehicle rows");
+    QpProblem<3, M> p;
+    p.H.setZero();
+    p.H(0, 0) = 2.0f;
+    p.H(1, 1) = 2.0f;
+    p.H(2, 2) = 200.0f;
+    p.f << -2.0f * q.unom[0], -2.0f * q.unom[1], 0.0f;
+    p.A.setZero();
+    p.b.setZero();
+    for (int j = 0; j < 3; ++j) {
+        p.A.row(j) << q.obs_g[j][0], q.obs_g[j][1], 1.0f;
+        p.b(j) = -kGamma * q.obs_h[j];
+    }
+    p.A(3, 0) = 1.0f;
+    p.A(4, 0) = -1.0f;
+    p.A(5, 1) = 1.0f;
+    p.A(6, 1) = -1.0f;
+    for (int i = 3; i < 7; ++i) p.b(i) = -kUmax;
+    p.A(7, 2) = 1.0f;
+    if constexpr (M == 16) {
+        for (int k = 0; k < 8; ++k) {
+            p.A(8 + k, 0) = q.veh_g[k][0];
+            p.A(8 + k, 1) = q.veh_g[k][1];
+            p.b(8 + k) = -kGamma * q.veh_h[k];
+        }
+    }
+    p.rows = M;
+    return p;
+}
+
+/// Seeded random, unrelated instances: u_nom in [-3, 3]^2, barrier gradients of random
+/// direction and length [0.5, 2], obstacle barriers h in [-0.5, 2] (some already violated:
+/// the slack takes it), neighbour barriers h in [0, 2] (u_xy = 0 always feasible).
+UgvParams random_params(std::mt19937& rng) {
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    auto dir = [&](float* g) {
+        const float a = static_cast<float>(kTwoPi) * unit(rng);
+        const float len = 0.5f + 1.5f * unit(rng);
+        g[0] = len * std::cos(a);
+        g[1] = len * std::sin(a);
+    };
+    UgvParams q{};
+    q.unom[0] = -3.0f + 6.0f * unit(rng);
+    q.unom[1] = -3.0f + 6.0f * unit(rng);
+    for (int j = 0; j < 3; ++j) {
+        dir(q.obs_g[j]);
+        q.obs_h[j] = -0.5f + 2.5f * unit(rng);
+    }
+    for (int k = 0; k < 8; ++k) {
+        dir(q.veh_g[k]);
+        q.veh_h[k] = 2.0f * unit(rng);
+    }
+    return q;
+}
+
+/// Step s of a trajectory periodic in kInstances steps (integer frequencies), so cycling
+/// through the instances never jumps.
+UgvParams smooth_params(int s) {
+    const double t = kTwoPi * static_cast<double>(s) / kInstances;
+    auto wave = [t](int k, double phase) { return std::sin(static_cast<double>(k) * t + phase); };
+    UgvParams q{};
+    q.unom[0] = static_cast<float>(2.5 * std::cos(3.0 * t));
+    q.unom[1] = static_cast<float>(2.5 * std::sin(2.0 * t));
+    for (int j = 0; j < 3; ++j) {
+        const double a = static_cast<double>(j + 1) * t + 2.1 * j;
+        q.obs_g[j][0] = static_cast<float>((1.0 + 0.5 * wave(5, j)) * std::cos(a));
+        q.obs_g[j][1] = static_cast<float>((1.0 + 0.5 * wave(5, j)) * std::sin(a));
+        q.obs_h[j] = static_cast<float>(0.6 + 0.9 * wave(7 + j, 0.3 * j));
+    }
+    for (int k = 0; k < 8; ++k) {
+        const double a = 2.0 * t + 0.785 * k;
+        q.veh_g[k][0] = static_cast<float>(std::cos(a));
+        q.veh_g[k][1] = static_cast<float>(std::sin(a));
+        q.veh_h[k] = static_cast<float>(1.0 + 0.9 * wave(4 + k % 3, k));
+    }
+    return q;
+}
+
+template <int M>
+std::vector<QpProblem<3, M>> instances(bool smooth) {
+    std::vector<QpProblem<3, M>> out;
+    out.reserve(kInstances);
+    std::mt19937 rng(20240601u);
+    for (int s = 0; s < kInstances; ++s) out.push_back(build<M>(smooth ? smooth_params(s) : random_params(rng)));
+    return out;
+}
+
+double percentile(std::vector<double>& v, double q) {
+    if (v.empty()) return 0.0;
+    const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+}
+
+/// state.range(0): 0 independent, 1 smooth; state.range(1): 0 cold, 1 warm.
+template <int M>
+void BM_UgvQp(benchmark::State& state) {
+    const bool smooth = state.range(0) != 0;
+    const bool warm = state.range(1) != 0;
+    const std::vector<QpProblem<3, M>> problems = instances<M>(smooth);
+    DenseQp<3, M> solver;
+    QpSolution<3, M> out;
+    std::vector<double> samples;
+    samples.reserve(static_cast<std::size_t>(state.max_iterations));
+    std::uint64_t iterations = 0, optimal = 0, solves = 0;
+    std::size_t i = 0;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        solver.solve(problems[i], out, warm);
+        const auto t1 = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(out);
+        const double seconds = std::chrono::duration<double>(t1 - t0).count();
+        state.SetIterationTime(seconds);
+        samples.push_back(seconds * 1e9);
+        iterations += out.iterations;
+        optimal += out.status == QpStatus::Optimal ? 1u : 0u;
+        ++solves;
+        i = (i + 1) & (kInstances - 1);
+    }
+    const double n = static_cast<double>(solves == 0 ? 1 : solves);
+    double max_ns = 0.0;
+    for (double v : samples) max_ns = std::max(max_ns, v);
+    state.counters["p50_ns"] = percentile(samples, 0.50);
+    state.counters["p99_ns"] = percentile(samples, 0.99);
+    state.counters["max_ns"] = max_ns;
+    state.counters["mean_iterations"] = static_cast<double>(iterations) / n;
+    state.counters["optimal"] = static_cast<double>(optimal) / n;
+}
+
+}  // namespace
+
+// (a) independent instances, 3 CBF rows + boxes (M = 8), cold and warm from the previous (unrelated) one
+// (b) a smooth sequence, warm (and cold for comparison)
+// (c) the same with 8 inter-vehicle rows (M = 16)
+BENCHMARK(BM_UgvQp<8>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
+BENCHMARK(BM_UgvQp<16>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
+BENCHMARK_MAIN();

@@ -1,0 +1,490 @@
+#!/usr/bin/python3
+"""Draws the paper's Figs. 2-5 and a one-page Markdown summary from a mission output folder.
+
+  mission_figures.py OUT_DIR
+
+Reads OUT_DIR/scenario.json, uav_trace.csv, ugv_trace.csv, robustness.csv and report.csv;
+writes OUT_DIR/fig2_voronoi.png, fig3_trajectories.png, fig4_ugv_paths.png,
+fig5_robustness.png and summary.md. Exits with status 1 and a message naming the file (and
+line) when an input is missing or malformed.
+"""
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.colors import ListedColormap
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch
+
+from mission_data import MissionInputError, load_mission
+
+DPI = 100
+GRID_STEP_M = 0.25
+UAV_GREEN, CENTROID_ORANGE, SIGNAL_RED, OBSTACLE_GREY = "#1a9641", "#f28e2b", "#b2182b", "#7f7f7f"
+SNAPSHOT_TOLERANCE_S = 1.0
+FIGURES = {"fig2": ("fig2_voronoi.png", "Fig. 2 — Voronoi cells at t = 0, t_c/2, t_c"),
+           "fig3": ("fig3_trajectories.png", "Fig. 3 — UAV and centroid trajectories"),
+           "fig4": ("fig4_ugv_paths.png", "Fig. 4 — environment and UGV paths"),
+           "fig5": ("fig5_robustness.png", "Fig. 5 — robustness of φ1–φ4")}
+
+
+@dataclass
+class Formula:
+    title: str
+    meaning: str
+    agent_kind: str
+    bound: str   # the bound plotted as the curve: "lower" for Eventually, "upper" for Always
+    scale: str
+
+
+FORMULAS = {
+    "phi1": Formula("φ1 signal coverage",
+                    "every signal has a UAV within 3σ of it at some time in [0, t_c]",
+                    "signal", "lower", "linear"),
+    "phi2": Formula("φ2 UAV convergence",
+                    "every UAV comes within ε of its Voronoi centroid at some time in [0, t_c]",
+                    "UAV", "lower", "symlog"),
+    "phi3": Formula("φ3 obstacle avoidance",
+                    "no UGV is inside an obstacle at any time in [t_c, t_f]",
+                    "UGV", "upper", "linear"),
+    "phi4": Formula("φ4 target reaching",
+                    "every UGV comes within ε of its target x* at some time in [t_c, t_f]",
+                    "UGV", "lower", "symlog"),
+}
+
+
+# ----------------------------------------------------------------------------- trace helpers
+
+def rows_by_agent(table, key):
+    """{agent id: row indices sorted by time}."""
+    order = np.argsort(table["t_s"], kind="stable")
+    ids = table[key][order]
+    return {int(a): order[ids == a] for a in np.unique(ids)}
+
+
+def nearest_tick(table, t):
+    """The time in the table closest to t."""
+    times = np.unique(table["t_s"])
+    return float(times[np.argmin(np.abs(times - t))])
+
+
+def snapshot(table, key, t):
+    """Per agent, its row closest to t (agents without one within SNAPSHOT_TOLERANCE_S are left
+    out), and the tick closest to t."""
+    rows = [r[np.argmin(np.abs(table["t_s"][r] - t))] for r in rows_by_agent(table, key).values()]
+    rows = np.array([r for r in rows if abs(table["t_s"][r] - t) <= SNAPSHOT_TOLERANCE_S], int)
+    return rows, nearest_tick(table, t)
+
+
+def final_targets(ugv):
+    """{UGV id: (x*, y*)}: the last finite target each UGV received."""
+    targets = {}
+    for agent, rows in rows_by_agent(ugv, "ugv").items():
+        finite = rows[np.isfinite(ugv["target_x_m"][rows]) & np.isfinite(ugv["target_y_m"][rows])]
+        if len(finite):
+            targets[agent] = (ugv["target_x_m"][finite[-1]], ugv["target_y_m"][finite[-1]])
+    return targets
+
+
+def planning_rows(scenario, ugv, rows):
+    """Those of the rows with t in [t_c, t_f], the path-planning phase."""
+    t = ugv["t_s"][rows]
+    return rows[(t >= scenario.t_c_s) & (t <= scenario.t_f_s)]
+
+
+def obstacle_gaps(scenario, ugv, rows):
+    """Distance from the UGV of each row to each obstacle's boundary (obstacle x row)."""
+    t = ugv["t_s"][rows]
+    return np.array([np.hypot(ugv["x_m"][rows] - ox, ugv["y_m"][rows] - oy) - o.r
+                     for o in scenario.obstacles for ox, oy in [o.centre_at(t)]])
+
+
+def obstacle_clearance(scenario, ugv):
+    """(clearance, row, obstacle index) of the closest approach of a UGV to an obstacle boundary
+    over [t_c, t_f]; None without obstacles or rows in that window."""
+    rows = planning_rows(scenario, ugv, np.arange(len(ugv["t_s"])))
+    if not scenario.obstacles or not len(rows):
+        return None
+    gaps = obstacle_gaps(scenario, ugv, rows)
+    k, j = np.unravel_index(np.argmin(gaps), gaps.shape)
+    return float(gaps[k, j]), int(rows[j]), int(k)
+
+
+# ----------------------------------------------------------------------------- drawing helpers
+
+def domain_axes(ax, scenario, title):
+    ax.set_xlim(0, scenario.domain_m)
+    ax.set_ylim(0, scenario.domain_m)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+
+
+def draw_signals(ax, scenario, alpha=1.0):
+    for s in scenario.signals:
+        ax.add_patch(Circle((s.x, s.y), 3 * s.sigma, fill=False, ls="--", lw=1.2,
+                            ec=SIGNAL_RED, alpha=alpha))
+        ax.plot(s.x, s.y, "*", color=SIGNAL_RED, ms=11, mec="k", mew=0.5, alpha=alpha)
+
+
+def draw_density(ax, scenario):
+    """Grey contour lines of the signal density phi(q), the sum of the signals' Gaussians."""
+    q = np.linspace(0, scenario.domain_m, 201)
+    gx, gy = np.meshgrid(q, q)
+    density = sum(np.exp(-((gx - s.x) ** 2 + (gy - s.y) ** 2) / (2 * s.sigma ** 2))
+                  / (2 * math.pi * s.sigma ** 2) for s in scenario.signals)
+    if np.ptp(density) > 0:
+        ax.contour(gx, gy, density, levels=6, colors="0.45", linewidths=0.6, alpha=0.7)
+
+
+def draw_obstacles(ax, scenario, t_from, t_to):
+    """Obstacles filled at t_from; a moving one also gets its track and outline at t_to."""
+    for n, o in enumerate(scenario.obstacles):
+        x0, y0 = o.centre_at(t_from)
+        ax.add_patch(Circle((x0, y0), o.r, fc=OBSTACLE_GREY, ec="k", lw=0.8, alpha=0.85, zorder=3))
+        ax.text(x0, y0, f"o{n}", ha="center", va="center", color="w", fontsize=8, zorder=4)
+        if o.vx or o.vy:
+            x1, y1 = o.centre_at(t_to)
+            ax.plot([x0, x1], [y0, y1], ":", color=OBSTACLE_GREY, lw=1.2, zorder=3)
+            ax.add_patch(Circle((x1, y1), o.r, fill=False, ec=OBSTACLE_GREY, ls=":", zorder=3))
+
+
+def draw_base(ax, scenario):
+    ax.plot(*scenario.base, "s", color="k", ms=10, zorder=8, clip_on=False)
+
+
+def legend_handles(*names):
+    catalogue = {
+        "uav": Line2D([], [], marker="o", ls="", color=UAV_GREEN, mec="k", label="UAV"),
+        "centroid": Line2D([], [], marker="x", ls="", color=CENTROID_ORANGE, mew=2,
+                           label="Voronoi centroid $c_V$"),
+        "signal": Line2D([], [], marker="*", ls="--", color=SIGNAL_RED, ms=10,
+                         label="signal and its 3σ circle"),
+        "density": Line2D([], [], color="0.45", lw=0.6, label="signal density φ(q)"),
+        "cell": Patch(fc="#c6dbef", ec="k", lw=0.8, label="Voronoi cell ∩ sensing disk"),
+        "uncovered": Patch(fc="white", ec="0.6", label="outside every sensing disk"),
+        "uav_path": Line2D([], [], color=UAV_GREEN, lw=1.2, marker="o", mec="k",
+                           label="UAV trajectory, current position"),
+        "centroid_path": Line2D([], [], color=CENTROID_ORANGE, ls="--", lw=1.2, marker="x",
+                                mew=2, label="centroid trajectory, current centroid"),
+        "start": Line2D([], [], marker="o", ls="", mfc="none", mec=UAV_GREEN,
+                        label="UAV start"),
+        "obstacle": Patch(fc=OBSTACLE_GREY, ec="k", label="obstacle (radius r)"),
+        "base": Line2D([], [], marker="s", ls="", color="k", label="base"),
+        "target": Line2D([], [], marker="*", ls="", color="#6a3d9a", mec="k", mew=0.5, ms=10,
+                         label="target x*"),
+        "ugv_path": Line2D([], [], color="#2c7fb8", lw=1.2, label="UGV path over [t_c, t_f]"),
+        "ugv_end": Line2D([], [], marker="o", ls="", color="#2c7fb8", mec="k",
+                          label="UGV at t_f"),
+    }
+    return [catalogue[n] for n in names]
+
+
+def panels(rows, cols, figsize):
+    """A figure with rows x cols panels and, below them, a strip for the shared legend."""
+    fig = plt.figure(figsize=figsize, layout="constrained")
+    grid = fig.add_gridspec(rows + 1, cols, height_ratios=[1] * rows + [0.05 * rows])
+    axes = np.array([[fig.add_subplot(grid[r, c]) for c in range(cols)] for r in range(rows)])
+    strip = fig.add_subplot(grid[rows, :])
+    strip.axis("off")
+    return fig, axes.squeeze(), strip
+
+
+def save(fig, strip, out_dir, key, title, handles):
+    """Adds the title and the legend, writes the PNG."""
+    fig.suptitle(title, fontsize=13)
+    strip.legend(handles=handles, loc="center", ncol=len(handles), frameon=False)
+    fig.savefig(Path(out_dir) / FIGURES[key][0], dpi=DPI)
+    plt.close(fig)
+
+
+# ----------------------------------------------------------------------------- Fig. 2
+
+def voronoi_labels(points, domain, radius):
+    """Grid cell centres and, per grid cell, the nearest UAV's index (-1: beyond its r_s)."""
+    centres = np.arange(GRID_STEP_M / 2, domain, GRID_STEP_M)
+    gx, gy = np.meshgrid(centres, centres)
+    d2 = (gx[None] - points[:, 0, None, None]) ** 2 + (gy[None] - points[:, 1, None, None]) ** 2
+    labels = np.argmin(d2, axis=0)
+    labels[np.min(d2, axis=0) > radius ** 2] = -1
+    return centres, labels
+
+
+def draw_voronoi(ax, scenario, uav, rows):
+    points = np.column_stack([uav["x_m"][rows], uav["y_m"][rows]])
+    centres, labels = voronoi_labels(points, scenario.domain_m, scenario.sensing_radius_m)
+    palette = ListedColormap(plt.get_cmap("Pastel1").colors + plt.get_cmap("Pastel2").colors)
+    shade = np.ma.masked_where(labels < 0, labels % palette.N)
+    extent = (0, scenario.domain_m, 0, scenario.domain_m)
+    ax.imshow(shade, origin="lower", extent=extent, cmap=palette, vmin=0, vmax=palette.N - 1,
+              interpolation="nearest", alpha=0.8)
+    for i in np.unique(labels[labels >= 0]):
+        ax.contour(centres, centres, (labels == i).astype(float), levels=[0.5], colors="k",
+                   linewidths=0.8)
+    ax.plot(points[:, 0], points[:, 1], "o", color=UAV_GREEN, mec="k", ms=7, zorder=5)
+    ax.plot(uav["centroid_x_m"][rows], uav["centroid_y_m"][rows], "x", color=CENTROID_ORANGE,
+            mew=2, ms=8, zorder=6)
+
+
+def figure2(mission, out_dir):
+    s = mission.scenario
+    fig, axes, strip = panels(1, 3, (16, 6.2))
+    for ax, label, t in zip(axes, "abc", (0.0, s.t_c_s / 2, s.t_c_s)):
+        rows, tick = snapshot(mission.uav, "uav", t)
+        draw_voronoi(ax, s, mission.uav, rows)
+        draw_density(ax, s)
+        draw_signals(ax, s)
+        domain_axes(ax, s, f"({label}) t = {tick:g} s")
+    save(fig, strip, out_dir, "fig2", "Fig. 2 — UAV Voronoi cells restricted to the sensing "
+         f"disks (r_s = {s.sensing_radius_m:g} m), with cell centroids and signals",
+         legend_handles("uav", "centroid", "cell", "uncovered", "signal", "density"))
+
+
+# ----------------------------------------------------------------------------- Fig. 3
+
+def draw_trajectories(ax, uav, t_end):
+    for rows in rows_by_agent(uav, "uav").values():
+        rows = rows[uav["t_s"][rows] <= t_end + 1e-9]
+        if not len(rows):
+            continue
+        x, y = uav["x_m"][rows], uav["y_m"][rows]
+        cx, cy = uav["centroid_x_m"][rows], uav["centroid_y_m"][rows]
+        ax.plot(cx, cy, "--", color=CENTROID_ORANGE, lw=1.0)
+        ax.plot(x, y, "-", color=UAV_GREEN, lw=1.3)
+        ax.plot(x[0], y[0], "o", mfc="none", mec=UAV_GREEN, ms=5)
+        ax.plot(x[-1], y[-1], "o", color=UAV_GREEN, mec="k", ms=6, zorder=5)
+        ax.plot(cx[-1], cy[-1], "x", color=CENTROID_ORANGE, mew=2, ms=7, zorder=6)
+
+
+def figure3(mission, out_dir):
+    s = mission.scenario
+    fig, axes, strip = panels(1, 3, (16, 6.2))
+    for ax, label, fraction in zip(axes, "abc", (1 / 3, 2 / 3, 1)):
+        t_end = nearest_tick(mission.uav, fraction * s.t_c_s)
+        draw_signals(ax, s, alpha=0.5)
+        draw_trajectories(ax, mission.uav, t_end)
+        domain_axes(ax, s, f"({label}) t ∈ [0, {t_end:g}] s")
+    save(fig, strip, out_dir, "fig3", "Fig. 3 — UAV and Voronoi-centroid trajectories over "
+         "growing time intervals", legend_handles("uav_path", "centroid_path", "start", "signal"))
+
+
+# ----------------------------------------------------------------------------- Fig. 4
+
+def draw_targets(ax, targets):
+    if targets:
+        xy = np.array(list(targets.values()))
+        ax.plot(xy[:, 0], xy[:, 1], "*", color="#6a3d9a", mec="k", mew=0.5, ms=10, zorder=6)
+
+
+def labelled_ugvs(scenario, paths, ugv, count=4):
+    """The (at most count) UGVs that came closest to an obstacle: the interesting ones."""
+    if not scenario.obstacles:
+        return []
+    closest = {agent: obstacle_gaps(scenario, ugv, rows).min()
+               for agent, rows in paths.items() if len(rows)}
+    return sorted(closest, key=closest.get)[:count]
+
+
+def draw_ugv_paths(ax, mission):
+    s, ugv = mission.scenario, mission.ugv
+    paths = {agent: planning_rows(s, ugv, rows)
+             for agent, rows in rows_by_agent(ugv, "ugv").items()}
+    colours = plt.get_cmap("tab20")
+    labelled = labelled_ugvs(s, paths, ugv)
+    for n, (agent, rows) in enumerate(paths.items()):
+        if not len(rows):
+            continue
+        x, y = ugv["x_m"][rows], ugv["y_m"][rows]
+        colour = colours(n % colours.N)
+        ax.plot(x, y, "-", color=colour, lw=1.3)
+        ax.plot(x[-1], y[-1], "o", color=colour, mec="k", ms=5, zorder=7)
+        if agent in labelled:
+            ax.annotate(f"UGV {agent}", (x[-1], y[-1]), xytext=(6, 6), textcoords="offset points",
+                        fontsize=9, color="k", zorder=8,
+                        bbox=dict(boxstyle="round,pad=0.2", fc="w", ec=colour, alpha=0.9))
+
+
+def figure4(mission, out_dir):
+    s = mission.scenario
+    targets = final_targets(mission.ugv)
+    fig, axes, strip = panels(1, 2, (13, 6.8))
+    env, paths = axes
+    draw_signals(env, s, alpha=0.6)
+    rows, tick = snapshot(mission.uav, "uav", s.t_c_s)
+    env.plot(mission.uav["centroid_x_m"][rows], mission.uav["centroid_y_m"][rows], "x",
+             color=CENTROID_ORANGE, mew=2, ms=7, zorder=7)
+    for ax in axes:
+        draw_obstacles(ax, s, s.t_c_s, s.t_f_s)
+        draw_base(ax, s)
+        draw_targets(ax, targets)
+    draw_ugv_paths(paths, mission)
+    domain_axes(env, s, f"(a) environment handed to the UGVs at t = {tick:g} s")
+    domain_axes(paths, s, f"(b) UGV paths over [{s.t_c_s:g}, {s.t_f_s:g}] s")
+    save(fig, strip, out_dir, "fig4", "Fig. 4 — Environment information and UGV path "
+         "planning (labelled: the UGVs closest to an obstacle)",
+         legend_handles("target", "centroid", "obstacle", "base", "signal", "ugv_path",
+                        "ugv_end"))
+
+
+# ----------------------------------------------------------------------------- Fig. 5
+
+def robustness_curve(table, rows, bound):
+    """Rows sorted by time, their times, and the formula's bound (nan where infinite)."""
+    rows = rows[np.argsort(table["t_s"][rows], kind="stable")]
+    value = table[bound][rows]
+    return rows, table["t_s"][rows], np.where(np.isfinite(value), value, np.nan)
+
+
+def label_curve_end(ax, t, value, text, colour):
+    finite = np.flatnonzero(np.isfinite(value))
+    if len(finite):
+        ax.annotate(text, (t[finite[-1]], value[finite[-1]]), xytext=(-6, -16),
+                    textcoords="offset points", ha="right", fontsize=9, zorder=7,
+                    bbox=dict(boxstyle="round,pad=0.2", fc="w", ec=colour, alpha=0.9))
+
+
+def draw_robustness(ax, mission, name, formula):
+    """Thin per-agent curves (the deciding agent labelled), the bold aggregate and its band."""
+    table = mission.robustness
+    decider = deciding_agent(mission, name)
+    mine = np.flatnonzero(table["formula"] == name)
+    if not len(mine):
+        ax.text(0.5, 0.5, f"no rows for {name} in robustness.csv", ha="center",
+                transform=ax.transAxes)
+        return
+    colours = plt.get_cmap("tab20")
+    for agent, rows in rows_by_agent({k: v[mine] for k, v in table.items()}, "agent").items():
+        sorted_rows, t, value = robustness_curve(table, mine[rows], formula.bound)
+        if agent >= 0:
+            colour = colours(agent % colours.N)
+            ax.plot(t, value, "-", lw=1.6 if agent == decider else 0.8, color=colour, alpha=0.85)
+            if agent == decider:
+                label_curve_end(ax, t, value, f"{formula.agent_kind} {agent}", colour)
+            continue
+        lower, upper = table["lower"][sorted_rows], table["upper"][sorted_rows]
+        band = np.isfinite(lower) & np.isfinite(upper)
+        ax.fill_between(t, lower, upper, where=band, color="0.3", alpha=0.15, lw=0, zorder=1)
+        ax.plot(t, value, "-", color="k", lw=2.2, zorder=5)
+    if formula.scale == "symlog":
+        ax.set_yscale("symlog", linthresh=mission.scenario.epsilon_m)
+
+
+def report_entry(mission, name, column, missing):
+    rows = np.flatnonzero(mission.report["formula"] == name)
+    return mission.report[column][rows[0]] if len(rows) else missing
+
+
+def deciding_agent(mission, name):
+    return int(report_entry(mission, name, "agent", -1))
+
+
+def figure5(mission, out_dir):
+    s = mission.scenario
+    fig, axes, strip = panels(2, 2, (14, 9.5))
+    for ax, label, (name, formula) in zip(axes.flat, "abcd", FORMULAS.items()):
+        draw_robustness(ax, mission, name, formula)
+        ax.axhline(0, color=SIGNAL_RED, lw=1.0, ls="-", zorder=3)
+        ax.axvline(s.t_c_s, color="0.4", lw=0.8, ls=":")
+        ax.set_xlim(0, s.t_f_s)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(f"robustness ρ [m] ({formula.bound} bound)")
+        verdict = report_entry(mission, name, "verdict", "not in report.csv")
+        ax.set_title(f"({label}) {formula.title} — {verdict}")
+        ax.grid(alpha=0.3)
+    handles = [Line2D([], [], color="0.5", lw=0.8, label="per agent (labelled: deciding agent)"),
+               Line2D([], [], color="k", lw=2.2, label="aggregate over agents"),
+               Patch(fc="0.3", alpha=0.15, label="aggregate [lower, upper] where finite"),
+               Line2D([], [], color=SIGNAL_RED, lw=1.0, label="ρ = 0"),
+               Line2D([], [], color="0.4", lw=0.8, ls=":", label="t_c")]
+    save(fig, strip, out_dir, "fig5", "Fig. 5 — Online SaSTL robustness of φ1–φ4 over time",
+         handles)
+
+
+# ----------------------------------------------------------------------------- summary.md
+
+def significant(value):
+    if math.isnan(value):
+        return "n/a"
+    if math.isinf(value):
+        return "+inf" if value > 0 else "-inf"
+    return f"{value:#.4g}"
+
+
+def agent_name(formula, agent):
+    if agent < 0:
+        return "—"
+    return f"{FORMULAS[formula].agent_kind if formula in FORMULAS else 'agent'} {agent}"
+
+
+def report_table(report):
+    lines = ["| formula | robustness | verdict | deciding agent | decided at |",
+             "|---|---:|---|---|---:|"]
+    for n in range(len(report["formula"])):
+        name, decided = report["formula"][n], report["decided_at_s"][n]
+        lines.append(f"| {name} | {significant(report['robustness'][n])} | "
+                     f"{report['verdict'][n]} | {agent_name(name, int(report['agent'][n]))} | "
+                     f"{'—' if math.isnan(decided) else f'{decided:g} s'} |")
+    return lines
+
+
+def safety_lines(mission):
+    ugv, s = mission.ugv, mission.scenario
+    closest = obstacle_clearance(s, ugv)
+    if closest is None:
+        clearance = ("- Minimum obstacle clearance: n/a "
+                     "(no obstacles or no UGV rows in [t_c, t_f]).")
+    else:
+        gap, row, k = closest
+        clearance = (f"- Minimum obstacle clearance over [t_c, t_f]: **{gap:.4g} m** "
+                     f"(UGV {ugv['ugv'][row]}, obstacle o{k}, t = {ugv['t_s'][row]:g} s).")
+    finite = np.flatnonzero(np.isfinite(ugv["slack"]))
+    if not len(finite):
+        return [clearance, "- Maximum QP slack: n/a (no slack values)."]
+    row = finite[np.argmax(ugv["slack"][finite])]
+    return [clearance, f"- Maximum QP slack δ: **{ugv['slack'][row]:.4g}** "
+                       f"(UGV {ugv['ugv'][row]}, t = {ugv['t_s'][row]:g} s)."]
+
+
+def write_summary(mission, out_dir):
+    s = mission.scenario
+    uavs, ugvs = len(np.unique(mission.uav["uav"])), len(np.unique(mission.ugv["ugv"]))
+    lines = [f"# Mission “{s.name}” — seed {s.seed}", "",
+             f"{uavs} UAVs, {ugvs} UGVs, {len(s.signals)} signals, "
+             f"{len(s.obstacles)} obstacles; t_c = {s.t_c_s:g} s, t_f = {s.t_f_s:g} s, "
+             f"ε = {s.epsilon_m:g} m, r_s = {s.sensing_radius_m:g} m.", "",
+             "## Final monitor report", "", *report_table(mission.report), ""]
+    lines += [f"- **{name}**: {f.meaning}." for name, f in FORMULAS.items()]
+    others = [n for n in dict.fromkeys(mission.report["formula"]) if n not in FORMULAS]
+    if others:
+        lines.append(f"- **{', '.join(others)}**: not one of the paper's φ1–φ4; "
+                     "reported as the monitor gives it, not plotted.")
+    lines += ["", "## UGV safety", "", *safety_lines(mission), "", "## Figures", ""]
+    for file, caption in FIGURES.values():
+        lines += [f"![{caption}]({file})", ""]
+    (Path(out_dir) / "summary.md").write_text("\n".join(lines))
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    try:
+        mission = load_mission(argv[1])
+    except MissionInputError as e:
+        print(f"mission_figures: {e}", file=sys.stderr)
+        return 1
+    for draw in (figure2, figure3, figure4, figure5):
+        draw(mission, argv[1])
+    write_summary(mission, argv[1])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
