@@ -14,7 +14,8 @@ add_library(fleet_sim_core STATIC
     lockstep/sim_core.cpp
     inproc/inproc_mission.cpp)
 target_include_directories(fleet_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fleet_sim_core PUBLIC fleet_firmware fleet_candump fleet_hal_loopback nlohmann_json::nlohmann_json)
+target_link_libraries(fleet_sim_core PUBLIC fleet_firmware fleet_candump fleet_hal_loopback fleet_hal_linux
+    nlohmann_json::nlohmann_json)
 target_compile_options(fleet_sim_core PRIVATE -Wall -Wextra -Wshadow)
 target_compile_definitions(fleet_sim_core PUBLIC FLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -28,3 +29,8 @@ add_executable(fleet_node apps/fleet_node.cpp)
 target_link_libraries(fleet_node PRIVATE fleet_sim_core fleet_hal_linux)
 add_executable(fleet_monitor apps/fleet_monitor.cpp)
 target_link_libraries(fleet_monitor PRIVATE fleet_sim_core fleet_hal_linux)
+
+# Monte Carlo: seeded in-process missions in parallel, the paper's Tables 1 and 2.
+find_package(Threads REQUIRED)
+add_executable(fleet_monte_carlo apps/fleet_monte_carlo.cpp)
+target_link_libraries(fleet_monte_carlo PRIVATE fleet_sim_core Threads::Threads)

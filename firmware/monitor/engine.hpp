@@ -71,6 +71,8 @@ class Engine {
 public:
     /// Plans the evaluation of `spec` (kept by pointer: it must outlive the engine) for the
     /// population and carves the state out of `cells`. Cost O(nodes + instances).
+    /// begin(spec, pop, nullptr, 0) is a sizing query: CellsTooFew, and cells_required() says
+    /// how many cells this spec and population need.
     EngineStatus begin(const CompiledSpec& spec, const Population& pop, Cell* cells, std::uint32_t cell_count,
                        EvalMode mode = EvalMode::Stream);
     /// One sample (the next j). A rejected sample (population mismatch) is counted and does

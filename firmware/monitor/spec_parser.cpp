@@ -16,11 +16,15 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::uint8_t kMaxNesting = 32;  // parser recursion guard: about 0.7 KB of stack per level on the M4
 
+// Every reserved word of GRAMMAR.md; none can name a constant, formula or variable.
 const char* const kKeywords[] = {
-    "formula", "const", "not",    "and",   "or",       "F",      "G",      "U",      "forall", "exists",
-    "count_sum", "count_avg", "atleast", "min", "max", "sum", "avg", "in", "within", "of",
-    "except",  "true",  "false",  "inf",   "dist",     "norm",   "abs",    "uav",    "ugv",    "signal",
-    "obstacle", "target", "any"};
+    "formula", "const",                                       // items
+    "not", "and", "or", "F", "G", "U",                        // connectives, temporal operators
+    "forall", "exists", "count_sum", "count_avg", "atleast",  // counting C^op
+    "min", "max", "sum", "avg",                               // aggregation A^op (and min/max calls)
+    "in", "within", "of", "except",                           // domains
+    "true", "false", "inf", "dist", "norm", "abs",            // atoms and functions
+    "uav", "ugv", "signal", "obstacle", "target", "any"};     // location types
 
 struct TypeName {
     const char* name;

@@ -14,6 +14,7 @@ constexpr hal::TimeNs kStageNs = 1000;  // lets each stage's frames be delivered
 
 InProcessMission::InProcessMission(const Scenario& scenario, const InProcessOptions& options)
     : scenario_(scenario), options_(options) {
+    if (options.real_cpu_clock) cpu_clock_ = &posix_clock_;
     hal::loopback::LoopbackBusConfig cfg;
     cfg.pending_capacity = 4096;
     cfg.tx_queue_limit = 4096;
@@ -25,14 +26,14 @@ InProcessMission::InProcessMission(const Scenario& scenario, const InProcessOpti
         hal::CanFilter f[nodes::UavNode<100>::kFilterCount];
         nodes::UavNode<100>::acceptance_filters(static_cast<std::uint8_t>(i), f);
         uav_ports_.back()->set_filters(f, nodes::UavNode<100>::kFilterCount);
-        uavs_.push_back(std::make_unique<nodes::UavNode<100>>(uav_config(scenario, i), *uav_ports_.back(), cpu_clock_));
+        uavs_.push_back(std::make_unique<nodes::UavNode<100>>(uav_config(scenario, i), *uav_ports_.back(), *cpu_clock_));
     }
     for (int i = 0; i < scenario.ugvs; ++i) {
         ugv_ports_.push_back(std::make_unique<hal::loopback::LoopbackPort>(*bus_));
         hal::CanFilter f[nodes::UgvNode::kFilterCount];
         nodes::UgvNode::acceptance_filters(static_cast<std::uint8_t>(i), f);
         ugv_ports_.back()->set_filters(f, nodes::UgvNode::kFilterCount);
-        ugvs_.push_back(std::make_unique<nodes::UgvNode>(ugv_config(scenario, i), *ugv_ports_.back(), cpu_clock_));
+        ugvs_.push_back(std::make_unique<nodes::UgvNode>(ugv_config(scenario, i), *ugv_ports_.back(), *cpu_clock_));
     }
 }
 
@@ -71,7 +72,7 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
         spec_ = std::make_unique<monitor::CompiledSpec>();
         if (!load_mission_spec(options_.spec_path, scenario_, *spec_, formula_names_, error)) return false;
         monitor_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);  // hears everything
-        monitor_ = std::make_unique<nodes::MonitorNode>(monitor_config(scenario_), *spec_, *monitor_port_, cpu_clock_);
+        monitor_ = std::make_unique<nodes::MonitorNode>(monitor_config(scenario_), *spec_, *monitor_port_, *cpu_clock_);
         if (monitor_->begin_status() != monitor::EngineStatus::Ok) {
             error = "monitor: the engine refused the spec (status " +
                     std::to_string(static_cast<int>(monitor_->begin_status())) + ", needs " +
@@ -101,6 +102,33 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
     while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
     if (traces_) traces_->flush();
     result.sim = core_->counters();
+    double sum = 0;
+    std::uint64_t n = 0;
+    for (const auto& u : ugvs_) {
+        sum += static_cast<double>(u->step_stats().mean_ns()) * u->step_stats().count();
+        n += u->step_stats().count();
+    }
+    result.ugv_step_mean_ns = n ? sum / static_cast<double>(n) : 0;
+    sum = 0;
+    n = 0;
+    for (const auto& u : uavs_) {
+        sum += static_cast<double>(u->step_stats().mean_ns()) * u->step_stats().count();
+        n += u->step_stats().count();
+    }
+    result.uav_step_mean_ns = n ? sum / static_cast<double>(n) : 0;
+    if (monitor_) {
+        result.monitor_step_mean_ns = monitor_->step_stats().mean_ns();
+        const bool unknown = monitor_->counters().unknown_since != 0;
+        for (std::uint8_t k = 0; k < monitor_->engine().formula_count(); ++k) {
+            const monitor::FormulaReport& r = monitor_->engine().report(k);
+            FormulaOutcome o;
+            o.name = formula_names_[k];
+            o.robustness = r.rho0_final ? r.rho0 : r.bounds.lo;
+            o.satisfied = !unknown && r.verdict == monitor::Verdict::Satisfied;
+            o.unknown = unknown;
+            result.formulas.push_back(o);
+        }
+    }
     result.ticks = ticks;
     result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return true;

@@ -8,6 +8,7 @@
 
 #include "hal/loopback/loopback_bus.hpp"
 #include "hal/loopback/loopback_port.hpp"
+#include "hal/linux/posix_clock.hpp"
 #include "hal/loopback/sim_clock.hpp"
 #include "lockstep/sim_core.hpp"
 #include "monitor/compiled_spec.hpp"
@@ -24,12 +25,26 @@ struct InProcessOptions {
     int kill_uav_at_tick = -1;  ///< fault injection: that UAV node stops answering (index kill_uav)
     int kill_uav = 0;
     std::string spec_path = std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl";  ///< empty: no monitor
+    /// Time the nodes' steps with CLOCK_MONOTONIC (Monte Carlo timing). Off by default: step
+    /// times go into status frames, and lockstep runs must stay bit-identical.
+    bool real_cpu_clock = false;
+};
+
+struct FormulaOutcome {
+    std::string name;
+    double robustness = 0;
+    bool satisfied = false;
+    bool unknown = false;
 };
 
 struct MissionResult {
     SimCounters sim;
     double wall_s = 0;
     int ticks = 0;
+    std::vector<FormulaOutcome> formulas;  ///< the monitor's final report
+    double ugv_step_mean_ns = 0;           ///< planner node step, mean over UGVs and steps
+    double uav_step_mean_ns = 0;
+    double monitor_step_mean_ns = 0;
 };
 
 class InProcessMission {
@@ -49,7 +64,8 @@ private:
     Scenario scenario_;
     InProcessOptions options_;
     hal::loopback::SimClock clock_;
-    hal::loopback::SimClock cpu_clock_;  // node step timing is meaningless in lockstep: fixed clock
+    hal::loopback::SimClock fixed_clock_;  // default node "CPU clock": constant, so frames stay identical
+    const hal::Clock* cpu_clock_ = &fixed_clock_;
     std::unique_ptr<hal::loopback::LoopbackBus> bus_;
     std::unique_ptr<hal::loopback::LoopbackPort> sim_port_;
     std::vector<std::unique_ptr<hal::loopback::LoopbackPort>> uav_ports_, ugv_ports_;
@@ -59,6 +75,7 @@ private:
     std::vector<std::string> formula_names_;
     std::unique_ptr<hal::loopback::LoopbackPort> monitor_port_;
     std::unique_ptr<nodes::MonitorNode> monitor_;
+    hal::lnx::PosixClock posix_clock_;
     std::unique_ptr<TraceWriter> traces_;
     std::unique_ptr<BusLog> bus_log_;
     std::unique_ptr<SimCore> core_;

@@ -237,6 +237,10 @@ void SimCore::finish_tick(int tick) {
             world_.command_ugv(i, 0.0, 0.0);
         }
         counters_.dead_nodes += ugv_lost(i) ? 1u : 0u;
+        if (phase(tick) == 1 && ugv_status_in_.has(id)) {
+            counters_.slack_sum += ugv_status_in_.latest(id).slack;
+            ++counters_.slack_samples;
+        }
         if (traces_ != nullptr && expect) {  // the traces end at t_f
             const Body& b = world_.ugvs()[k];
             const can::UgvStatus& s = ugv_status_in_.latest(id);

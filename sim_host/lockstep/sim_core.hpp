@@ -31,6 +31,8 @@ struct SimCounters {
     std::uint64_t late_frames = 0;       ///< setpoints for an earlier tick
     std::uint32_t dead_nodes = 0;        ///< nodes currently declared lost
     std::uint32_t nodes_lost_total = 0;  ///< declarations of loss so far
+    double slack_sum = 0;                ///< UGV QP slack delta over planning steps (Table 2)
+    std::uint64_t slack_samples = 0;
 };
 
 class SimCore {

@@ -13,6 +13,15 @@ if(FLEET_VCAN_TESTS)
             COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan --
                 ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan_mission.sh ${check} $<TARGET_FILE_DIR:fleet_sim>
                 ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/vcan_${check})
-        set_tests_properties(mission_vcan_${check} PROPERTIES LABELS "mission;vcan" TIMEOUT 900)
+        set_tests_properties(mission_vcan_${check} PROPERTIES LABELS "mission;vcan;release" TIMEOUT 900)
     endforeach()
+endif()
+
+# The 100-run Monte Carlo of Tables 1 and 2 (optimised build only: minutes under ASan).
+option(FLEET_SLOW_TESTS "Register the tests that need an optimised build" ON)
+if(FLEET_SLOW_TESTS)
+    add_test(NAME mission_monte_carlo_tables
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_monte_carlo.sh $<TARGET_FILE:fleet_monte_carlo>
+            ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo 100)
+    set_tests_properties(mission_monte_carlo_tables PROPERTIES LABELS "mission;release" TIMEOUT 900)
 endif()

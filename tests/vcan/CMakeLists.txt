@@ -12,5 +12,5 @@ if(FLEET_VCAN_TESTS)
         COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan --
             ${CMAKE_CURRENT_SOURCE_DIR}/run_exchange.sh $<TARGET_FILE:vcan_peer>
             ${CMAKE_CURRENT_BINARY_DIR}/exchange 4000)
-    set_tests_properties(vcan_two_process_exchange PROPERTIES LABELS vcan TIMEOUT 300)
+    set_tests_properties(vcan_two_process_exchange PROPERTIES LABELS "vcan;release" TIMEOUT 300)
 endif()

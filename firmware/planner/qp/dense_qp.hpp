@@ -77,14 +77,10 @@ private:
     /// Skipped when H is bit-for-bit the last H that factored (a controller's H rarely changes).
     bool factor(const Eigen::Matrix<float, N, N>& H);
 
-    /// Warm start's fast path: the optimum with the rows of `warm` as equalities into x, lam
-    /// (per active row), act, q; returns their mask when it satisfies the KKT conditions, else 0.
-    std::uint32_t warm_set(const QpProblem<N, M>& p, const Work& w, std::uint32_t warm, int rows, const float* u0,
-                           float* x, float* lam, int* act, int& q) const;
-
     std::uint32_t warm_mask_ = 0;  ///< active set of the last Optimal solve
     int warm_rows_ = -1;           ///< its p.rows: a different count means a different problem
     bool h_cached_ = false;
+    bool h_ill_ = false;           ///< some Cholesky pivot of H lost most of H_jj (see solve)
     float h_cache_[kN * kN] = {};  ///< the H that j0_ belongs to (column-major)
     float j0_[kN][kN] = {};        ///< L^{-T}: j0_[c][r] = (L^{-T})(r, c), zero below the diagonal
     float hinv_[kN][kN] = {};      ///< H^{-1} = J0 J0^T

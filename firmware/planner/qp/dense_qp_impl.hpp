@@ -38,6 +38,9 @@ constexpr float kDepTol2 = kDepTol * kDepTol;
 /// Refine the result when the largest iterate exceeded |u| by this factor (rounding of u is
 /// then above ~1e-6 of |u|).
 constexpr float kRefineRatio = 4.0f;
+/// A pivot below this fraction of H_jj marks H ill-conditioned by correlation (stationarity
+/// then gets refined; 1 always refines, 0 never).
+constexpr float kIllPivot = 2.0f;
 /// Cholesky pivot j must keep this fraction of H_jj: H singular in float is rejected.
 constexpr float kPivotTol = 1.0e-6f;
 
@@ -189,6 +192,7 @@ bool DenseQp<N, M>::factor(const Eigen::Matrix<float, N, N>& H) {
         if (same) return true;
     }
     h_cached_ = false;
+    bool ill = false;
     float L[kN][kN];  // L[i][j], lower triangle
     float inv[kN];    // 1 / L[j][j]
     FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
@@ -196,6 +200,7 @@ bool DenseQp<N, M>::factor(const Eigen::Matrix<float, N, N>& H) {
         FLEET_QP_UNROLL for (int k = 0; k < j; ++k) piv -= L[j][k] * L[j][k];
         // Fails for NaN, H_jj <= 0 and a pivot lost to cancellation (H singular in float).
         if (!(piv > detail::kPivotTol * H(j, j)) || !(piv > 0.0f)) return false;
+        ill |= !(piv > detail::kIllPivot * H(j, j));
         L[j][j] = std::sqrt(piv);
         inv[j] = 1.0f / L[j][j];
         FLEET_QP_UNROLL for (int i = j + 1; i < N; ++i) {
@@ -222,96 +227,9 @@ bool DenseQp<N, M>::factor(const Eigen::Matrix<float, N, N>& H) {
             hinv_[c][r] = s;
         }
     FLEET_QP_UNROLL for (int k = 0; k < N * N; ++k) h_cache_[k] = H.data()[k];
+    h_ill_ = ill;
     h_cached_ = true;
     return true;
-}
-
-template <int N, int M>
-std::uint32_t DenseQp<N, M>::warm_set(const QpProblem<N, M>& p, const Work& w, std::uint32_t warm, int rows,
-                                      const float* u0, float* x, float* lam, int* act, int& q) const {
-    using detail::abs_f;
-    using detail::max_f;
-    std::uint32_t mask = 0;
-    for (int i = 0; i < rows && q < N; ++i)
-        if (((warm >> static_cast<unsigned>(i)) & 1u) != 0u && w.sc[i] != 0.0f) {
-            act[q++] = i;
-            mask |= 1u << static_cast<unsigned>(i);
-        }
-    if (q == 0) return 0u;
-    // Slots past q are padded with an identity block so every loop runs over all N slots.
-    float a[kN][kN], ha[kN][kN], S[kN][kN], dinv[kN], c[kN];
-    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
-        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) a[j][k] = j < q ? p.A(act[j], k) : 0.0f;
-        c[j] = j < q ? p.b(act[j]) : 0.0f;
-        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) c[j] -= a[j][k] * u0[k];
-        FLEET_QP_UNROLL for (int r = 0; r < N; ++r) {
-            float s = 0.0f;
-            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) s += hinv_[k][r] * a[j][k];
-            ha[j][r] = s;  // H^{-1} a_j
-        }
-    }
-    FLEET_QP_UNROLL for (int j = 0; j < N; ++j)
-        FLEET_QP_UNROLL for (int k = 0; k <= j; ++k) {
-            float s = j == k && j >= q ? 1.0f : 0.0f;
-            FLEET_QP_UNROLL for (int r = 0; r < N; ++r) s += a[j][r] * ha[k][r];
-            S[j][k] = s;
-        }
-    // S = L D L^T in place (L unit lower); a pivot that lost all but kDepTol^2 of its diagonal
-    // means rows dependent in the metric of H: leave that case to the J/R path.
-    bool ok = true;
-    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
-        FLEET_QP_UNROLL for (int k = 0; k < j; ++k) {
-            float s = S[j][k];
-            FLEET_QP_UNROLL for (int m = 0; m < k; ++m) s -= S[j][m] * S[k][m] * S[m][m];
-            S[j][k] = s * dinv[k];
-        }
-        float dj = S[j][j];
-        FLEET_QP_UNROLL for (int m = 0; m < j; ++m) dj -= S[j][m] * S[j][m] * S[m][m];
-        ok &= dj > detail::kDepTol2 * S[j][j];
-        S[j][j] = dj;
-        dinv[j] = 1.0f / dj;
-    }
-    if (!ok) return 0u;
-    // lam = S^{-1} c, x = u0 + H^{-1} A_S^T lam, then once more for the residual (refinement:
-    // x = u0 + correction carries eps |u0|).
-    auto solve_s = [&](float* v) {
-        FLEET_QP_UNROLL for (int j = 0; j < N; ++j)
-            FLEET_QP_UNROLL for (int k = 0; k < j; ++k) v[j] -= S[j][k] * v[k];
-        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) v[j] *= dinv[j];
-        FLEET_QP_UNROLL for (int j = N - 1; j >= 0; --j)
-            FLEET_QP_UNROLL for (int k = j + 1; k < N; ++k) v[j] -= S[k][j] * v[k];
-    };
-    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) lam[j] = c[j];
-    solve_s(lam);
-    FLEET_QP_UNROLL for (int r = 0; r < N; ++r) {
-        x[r] = u0[r];
-        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) x[r] += ha[j][r] * lam[j];
-    }
-    float dl[kN];
-    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
-        dl[j] = j < q ? p.b(act[j]) : 0.0f;
-        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) dl[j] -= a[j][k] * x[k];
-    }
-    solve_s(dl);
-    bool dual_ok = true;
-    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
-        lam[j] += dl[j];
-        dual_ok &= !(lam[j] < 0.0f);
-    }
-    FLEET_QP_UNROLL for (int r = 0; r < N; ++r)
-        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) x[r] += ha[j][r] * dl[j];
-    if (!dual_ok) return 0u;
-    // Every other row must hold, with the loop's tolerance.
-    float xscale = 0.0f;
-    FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xscale = max_f(xscale, max_f(abs_f(u0[k]), abs_f(x[k])));
-    const float tol_x = detail::kFeasTol * xscale;
-    float s[kMs];
-    for (int i = 0; i < M; ++i) s[i] = -p.b(i);
-    FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
-        for (int i = 0; i < M; ++i) s[i] += p.A(i, k) * x[k];
-    bool primal_ok = true;
-    for (int i = 0; i < M; ++i) primal_ok &= !(s[i] * w.sc[i] + tol_x + w.tg[i] < 0.0f) || ((mask >> i) & 1u) != 0u;
-    return primal_ok ? mask : 0u;
 }
 
 template <int N, int M>
@@ -330,26 +248,6 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
         out.iterations = 0;
         out.status = QpStatus::InvalidInput;
         return out.status;
-    };
-    // Writes a result. A non-finite one (only when float overflows on extreme finite data) is
-    // InvalidInput with u = 0, never NaN.
-    auto report = [&](const float* x, const float* lam, const int* act, int q, std::uint32_t mask, int it,
-                      QpStatus status) {
-        float probe = 0.0f;
-        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) probe += (x[k] - x[k]) + (lam[k] - lam[k]);
-        if (!(probe == 0.0f)) return invalid();
-        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) out.u(k) = x[k];
-        out.lambda.setZero();
-        for (int j = 0; j < q; ++j) out.lambda(act[j]) = lam[j];
-        out.active_mask = mask;
-        out.active_count = static_cast<std::uint8_t>(q);
-        out.iterations = static_cast<std::uint8_t>(it);
-        out.status = status;
-        if (status == QpStatus::Optimal) {
-            warm_mask_ = mask;
-            warm_rows_ = rows;
-        }
-        return status;
     };
     if (rows < 0 || rows > M || !factor(p.H)) return invalid();  // NaN in H fails the factor too
 
@@ -391,20 +289,6 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
     }
     int it = 0;
     QpStatus status = (bad & 2) != 0 ? QpStatus::Infeasible : QpStatus::Optimal;
-
-    // Warm start, fast path: the previous active set as equalities through its Schur complement
-    // S = A_S H^{-1} A_S^T (LDL^T, no square roots, no J or R), accepted when every multiplier
-    // is >= 0 and every other row holds: then this is the optimum. Otherwise (set changed,
-    // rows now dependent) the J/R path below rebuilds the set and carries on from it.
-    if constexpr (M > 0) {
-        if (warm != 0u && status == QpStatus::Optimal) {
-            float x[kN], lam[kN];
-            int act[kN];
-            int q = 0;
-            const std::uint32_t mask = warm_set(p, w, warm, rows, u0, x, lam, act, q);
-            if (mask != 0u) return report(x, lam, act, q, mask, 0, QpStatus::Optimal);
-        }
-    }
 
     // Warm start: the previous active set as equalities. Rows now dependent are left out;
     // negative multipliers are dropped (most negative first, re-solving each time) until
@@ -526,23 +410,69 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
         }
     }
 
-    // One step of iterative refinement on the active rows, residuals from the original data:
-    // u = u0 + steps carries an absolute error of a few eps |u|_max (the largest iterate),
-    // large against |u| when the rows cancel most of u0. Not needed otherwise.
+    // One step of iterative refinement of the KKT system of the final active set, residuals
+    // from the original data: u = u0 + steps carries an absolute error of a few eps |u|_max
+    // (the largest iterate), large against |u| when the rows cancel most of u0; and with H
+    // ill-conditioned by correlation (Cholesky pivots lost to cancellation) u0 and the steps
+    // are not backward stable, so the stationarity residual Hu + f - A'lambda is corrected too.
+    // Correction for slack residual r and stationarity residual g:
+    //   du = J1 R^{-T} r - J2 J2^T g,   dlam = R^{-1} (R^{-T} r + J1^T g).
     float xmax = 0.0f;
     FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xmax = max_f(xmax, abs_f(w.x[k]));
-    if (status == QpStatus::Optimal && w.q > 0 && xscale > detail::kRefineRatio * xmax) {
-        float res[kN], v[kN], dl[kN];
+    const bool fix_stationarity = h_ill_;
+    if (status == QpStatus::Optimal &&
+        (fix_stationarity || (w.q > 0 && xscale > detail::kRefineRatio * xmax))) {
+        float res[kN], v[kN], dl[kN], e[kN] = {};
         w.active_residual(p, w.x, res);
         w.forward_solve(res, v);
-        w.back_solve(v, dl);
-        w.step(v);
+        if (fix_stationarity) {
+            float g[kN];
+            FLEET_QP_UNROLL for (int r = 0; r < N; ++r) {
+                float acc = p.f(r);
+                FLEET_QP_UNROLL for (int c = 0; c < N; ++c) acc += 0.5f * (p.H(r, c) + p.H(c, r)) * w.x[c];
+                g[r] = acc;
+            }
+            for (int j = 0; j < w.q; ++j) {
+                const float lj = w.lam[j] * w.sc[w.act[j]];
+                FLEET_QP_UNROLL for (int r = 0; r < N; ++r) g[r] -= p.A(w.act[j], r) * lj;
+            }
+            FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
+                float acc = 0.0f;
+                FLEET_QP_UNROLL for (int i = 0; i < N; ++i) acc += w.J[c][i] * g[i];
+                e[c] = acc;
+            }
+        }
+        float step[kN], vd[kN];
+        FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
+            step[c] = c < w.q ? v[c] : -e[c];
+            vd[c] = v[c] + e[c];  // back_solve ignores slots >= q
+        }
+        w.back_solve(vd, dl);
+        w.step(step);
         FLEET_QP_UNROLL for (int j = 0; j < N; ++j) w.lam[j] = detail::pos_part(w.lam[j] + dl[j]);
     }
 
+    // Report; a non-finite result (only when float overflows on extreme finite data) is
+    // InvalidInput with u = 0, never NaN.
+    float probe = 0.0f;
     float lam_out[kN];
-    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) lam_out[j] = j < w.q ? w.lam[j] * w.sc[w.act[j]] : 0.0f;
-    return report(w.x, lam_out, w.act, w.q, w.mask, it, status);
+    FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
+        lam_out[j] = j < w.q ? w.lam[j] * w.sc[w.act[j]] : 0.0f;
+        probe += (w.x[j] - w.x[j]) + (lam_out[j] - lam_out[j]);
+    }
+    if (!(probe == 0.0f)) return invalid();
+    FLEET_QP_UNROLL for (int k = 0; k < N; ++k) out.u(k) = w.x[k];
+    out.lambda.setZero();
+    for (int j = 0; j < w.q; ++j) out.lambda(w.act[j]) = lam_out[j];
+    out.active_mask = w.mask;
+    out.active_count = static_cast<std::uint8_t>(w.q);
+    out.iterations = static_cast<std::uint8_t>(it);
+    out.status = status;
+    if (status == QpStatus::Optimal) {
+        warm_mask_ = w.mask;
+        warm_rows_ = rows;
+    }
+    return status;
 }
 
 }  // namespace fleet::planner::qp
