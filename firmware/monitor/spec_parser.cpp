@@ -178,6 +178,7 @@ private:
     bool types(TypeMask& m);
     bool type_term(TypeMask& m);
     bool binder(Var& v, Domain& d);
+    bool connective_chain(Item& it, const char* keyword, NodeKind kind, bool (Parser::*operand)(Item&));
     bool or_f(Item& it);
     bool and_f(Item& it);
     bool until_f(Item& it);
@@ -648,16 +649,17 @@ bool Parser::binary(Item& left, const Item& right, ExprCode code, const Token& a
 
 // ---------------------------------------------------------------- formulas
 
-bool Parser::or_f(Item& it) {
-    if (!and_f(it)) return false;
-    while (tok_.is("or")) {
+// A left-associative chain "operand (keyword operand)*" of a Boolean connective.
+bool Parser::connective_chain(Item& it, const char* keyword, NodeKind kind, bool (Parser::*operand)(Item&)) {
+    if (!(this->*operand)(it)) return false;
+    while (tok_.is(keyword)) {
         const Token at = tok_;
         advance();
         Item right;
-        if (!and_f(right)) return false;
+        if (!(this->*operand)(right)) return false;
         if (!need_formula(it) || !need_formula(right)) return false;
         Node n;
-        n.kind = NodeKind::Or;
+        n.kind = kind;
         n.depth = depth_;
         n.child[0] = it.node;
         n.child[1] = right.node;
@@ -669,26 +671,9 @@ bool Parser::or_f(Item& it) {
     return true;
 }
 
-bool Parser::and_f(Item& it) {
-    if (!until_f(it)) return false;
-    while (tok_.is("and")) {
-        const Token at = tok_;
-        advance();
-        Item right;
-        if (!until_f(right)) return false;
-        if (!need_formula(it) || !need_formula(right)) return false;
-        Node n;
-        n.kind = NodeKind::And;
-        n.depth = depth_;
-        n.child[0] = it.node;
-        n.child[1] = right.node;
-        const Item left = it;
-        if (!emit_node(n, 2, at, it)) return false;
-        it.line = left.line;
-        it.col = left.col;
-    }
-    return true;
-}
+bool Parser::or_f(Item& it) { return connective_chain(it, "or", NodeKind::Or, &Parser::and_f); }
+
+bool Parser::and_f(Item& it) { return connective_chain(it, "and", NodeKind::And, &Parser::until_f); }
 
 bool Parser::until_f(Item& it) {
     if (!prefix(it)) return false;
