@@ -28,6 +28,7 @@ add_library(fleet_firmware STATIC
     nodes/monitor_node.cpp
     planner/planner_params.cpp
     planner/composite_barrier.cpp
+    planner/qp/dense_qp_instances.cpp
     planner/ugv_planner.cpp)
 fleet_firmware_options(fleet_firmware)
 target_link_libraries(fleet_firmware PUBLIC fleet_core fleet_can_codecs)

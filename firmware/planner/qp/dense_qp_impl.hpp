@@ -21,7 +21,15 @@
 
 #include "dense_qp.hpp"
 
+// The small loops over N are unrolled for speed; not when optimising for size (-Os, the
+// MinSizeRel firmware build), where unrolling every instantiation would cost flash.
+#if defined(__OPTIMIZE_SIZE__)
+#define FLEET_QP_UNROLL
+#define FLEET_QP_INLINE
+#else
 #define FLEET_QP_UNROLL _Pragma("GCC unroll 8")
+#define FLEET_QP_INLINE [[gnu::always_inline]]
+#endif
 
 namespace fleet::planner::qp {
 
@@ -38,9 +46,11 @@ constexpr float kDepTol2 = kDepTol * kDepTol;
 /// Refine the result when the largest iterate exceeded |u| by this factor (rounding of u is
 /// then above ~1e-6 of |u|).
 constexpr float kRefineRatio = 4.0f;
+/// Refinement rounds at most (each followed by a check of all rows at the refined point).
+constexpr int kMaxRefines = 3;
 /// A pivot below this fraction of H_jj marks H ill-conditioned by correlation (stationarity
 /// then gets refined; 1 always refines, 0 never).
-constexpr float kIllPivot = 2.0f;
+constexpr float kIllPivot = 0.5f;
 /// Cholesky pivot j must keep this fraction of H_jj: H singular in float is rejected.
 constexpr float kPivotTol = 1.0e-6f;
 
@@ -73,7 +83,7 @@ struct DenseQp<N, M>::Work {
     float tg[kMs];         ///< tb, or +inf for a row that may not be added (active, past p.rows)
 
     /// d = J^T ah_row.
-    [[gnu::always_inline]] void project(const QpProblem<N, M>& p, int row, float* d) const {
+    FLEET_QP_INLINE void project(const QpProblem<N, M>& p, int row, float* d) const {
         float a[kN];
         FLEET_QP_UNROLL for (int k = 0; k < N; ++k) a[k] = p.A(row, k) * sc[row];
         FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
@@ -84,7 +94,7 @@ struct DenseQp<N, M>::Work {
     }
 
     /// r = R^{-1} d (r_j = 0 for j >= q).
-    [[gnu::always_inline]] void back_solve(const float* d, float* r) const {
+    FLEET_QP_INLINE void back_solve(const float* d, float* r) const {
         FLEET_QP_UNROLL for (int j = N - 1; j >= 0; --j) {
             float s = d[j];
             FLEET_QP_UNROLL for (int k = j + 1; k < N; ++k) s -= R[k][j] * r[k];
@@ -93,7 +103,7 @@ struct DenseQp<N, M>::Work {
     }
 
     /// w = R^{-T} c (w_j = 0 for j >= q).
-    [[gnu::always_inline]] void forward_solve(const float* c, float* w) const {
+    FLEET_QP_INLINE void forward_solve(const float* c, float* w) const {
         FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
             float s = c[j];
             FLEET_QP_UNROLL for (int k = 0; k < j; ++k) s -= R[j][k] * w[k];
@@ -102,13 +112,13 @@ struct DenseQp<N, M>::Work {
     }
 
     /// x += J w.
-    [[gnu::always_inline]] void step(const float* w) {
+    FLEET_QP_INLINE void step(const float* w) {
         FLEET_QP_UNROLL for (int c = 0; c < N; ++c)
             FLEET_QP_UNROLL for (int i = 0; i < N; ++i) x[i] += w[c] * J[c][i];
     }
 
     /// Scaled residuals bh - ah.v of the active rows (0 for j >= q).
-    [[gnu::always_inline]] void active_residual(const QpProblem<N, M>& p, const float* v, float* res) const {
+    FLEET_QP_INLINE void active_residual(const QpProblem<N, M>& p, const float* v, float* res) const {
         FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
             res[j] = 0.0f;
             if (j >= q) continue;
@@ -119,10 +129,54 @@ struct DenseQp<N, M>::Work {
         }
     }
 
+    /// Scaled slacks of all M rows at x.
+    FLEET_QP_INLINE void slacks(const QpProblem<N, M>& p, float* s) const {
+        float xk[kN];
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xk[k] = x[k];
+        for (int i = 0; i < M; ++i) s[i] = -p.b(i);
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
+            for (int i = 0; i < M; ++i) s[i] += p.A(i, k) * xk[k];
+        for (int i = 0; i < M; ++i) s[i] *= sc[i];
+    }
+
+    /// One step of iterative refinement of the KKT system of the active set, residuals from
+    /// the original data: slack residual r of the active rows and, with `stationarity`,
+    /// g = Hu + f - A^T lambda; then du = J1 R^{-T} r - J2 J2^T g, dlam = R^{-1} (R^{-T} r + J1^T g).
+    void refine(const QpProblem<N, M>& p, bool stationarity) {
+        float res[kN], v[kN], dl[kN], e[kN] = {};
+        active_residual(p, x, res);
+        forward_solve(res, v);
+        if (stationarity) {
+            float g[kN];
+            FLEET_QP_UNROLL for (int r = 0; r < N; ++r) {
+                float acc = p.f(r);
+                FLEET_QP_UNROLL for (int c = 0; c < N; ++c) acc += 0.5f * (p.H(r, c) + p.H(c, r)) * x[c];
+                g[r] = acc;
+            }
+            for (int j = 0; j < q; ++j) {
+                const float lj = lam[j] * sc[act[j]];
+                FLEET_QP_UNROLL for (int r = 0; r < N; ++r) g[r] -= p.A(act[j], r) * lj;
+            }
+            FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
+                float acc = 0.0f;
+                FLEET_QP_UNROLL for (int i = 0; i < N; ++i) acc += J[c][i] * g[i];
+                e[c] = acc;
+            }
+        }
+        float dx[kN], vd[kN];
+        FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
+            dx[c] = c < q ? v[c] : -e[c];
+            vd[c] = v[c] + e[c];  // back_solve ignores slots >= q
+        }
+        back_solve(vd, dl);
+        step(dx);
+        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) lam[j] = detail::pos_part(lam[j] + dl[j]);
+    }
+
     /// Appends `row` with d = J^T ah (|d[q..N)|^2 = d2 > 0): the Householder reflection of
     /// slots q..N-1 that maps d[q..N) to (sigma, 0, ..), applied to J's columns; d[0..q) and
     /// sigma become R's column q.
-    [[gnu::always_inline]] void add(const float* d, float d2, int row, float lam_row) {
+    FLEET_QP_INLINE void add(const float* d, float d2, int row, float lam_row) {
         if (q < 0 || q >= N) return;  // unreachable (d2 > 0 needs q < N); keeps the bounds evident
         const float n = std::sqrt(d2);
         const float dq = d[q];
@@ -148,7 +202,7 @@ struct DenseQp<N, M>::Work {
 
     /// Removes active entry l: R loses column l (upper Hessenberg from there), Givens on
     /// rows (j, j+1) restore the triangle and the same rotations keep L^{-1} N_A = Q1 R.
-    [[gnu::always_inline]] void drop(int l) {
+    FLEET_QP_INLINE void drop(int l) {
         if (l < 0 || l >= q || q > N) return;  // unreachable; keeps the bounds evident
         tg[act[l]] = tb[act[l]];
         mask &= ~(1u << static_cast<unsigned>(act[l]));
@@ -326,130 +380,103 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
     // add the most violated row, dropping rows whose multiplier would turn negative on the way.
     // The scaled slacks s of all rows are computed once and then moved with x (s += t Ah z,
     // Ah z formed while the step length is still being divided out).
+    //
+    // u = u0 + steps carries an absolute error of a few eps |u|_max (the largest iterate), so
+    // the violation tolerance scales with |u|_max. When that is large against |u| (the rows
+    // cancel most of u0), or when H is ill-conditioned by correlation (Cholesky pivots lost to
+    // cancellation: u0 and the steps are then not backward stable), the result is refined on
+    // its active set from the original data, the slacks are recomputed at the refined point
+    // with the tolerance back at |u|, and the loop goes on from there if a row now fails.
     float s[kMs];
-    {
-        float xk[kN];
-        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xk[k] = w.x[k];
-        for (int i = 0; i < M; ++i) s[i] = -p.b(i);
-        FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
-            for (int i = 0; i < M; ++i) s[i] += p.A(i, k) * xk[k];
-        for (int i = 0; i < M; ++i) s[i] *= w.sc[i];
-    }
+    w.slacks(p, s);
     float xscale = 0.0f;
     FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xscale = max_f(xscale, abs_f(u0[k]));
-    while (status == QpStatus::Optimal) {  // every pass adds or drops, counted against kMaxIterations
+    for (int refines = 0;;) {
+        const int it_round = it;
+        while (status == QpStatus::Optimal) {  // every pass adds or drops, counted against kMaxIterations
+            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xscale = max_f(xscale, abs_f(w.x[k]));
+            // The most violated row beyond its tolerance. (A branch-free argmin measured slower:
+            // with most rows satisfied the compare is well predicted.)
+            const float tol_x = detail::kFeasTol * xscale;
+            int pick = -1;
+            float best = 0.0f;
+            for (int i = 0; i < M; ++i) {
+                const float v = s[i] + tol_x + w.tg[i];  // < 0: violated (never for NaN)
+                if (v < best) best = v, pick = i;
+            }
+            if (pick < 0) break;
+            float s_pick = s[pick];
+
+            float lam_p = 0.0f;  // multiplier of the row being added
+            for (;;) {
+                if (it >= kMaxIterations) {
+                    status = QpStatus::IterationLimit;
+                    break;
+                }
+                float d[kN], r[kN], z[kN];
+                w.project(p, pick, d);
+                float dd = 0.0f, d2 = 0.0f;
+                FLEET_QP_UNROLL for (int k = 0; k < N; ++k) {
+                    dd += d[k] * d[k];
+                    d2 += w.free[k] * d[k] * d[k];
+                }
+                // Primal direction z = J2 d2 and the slack change per unit step.
+                FLEET_QP_UNROLL for (int i = 0; i < N; ++i) z[i] = 0.0f;
+                FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
+                    const float dc = w.free[c] * d[c];
+                    FLEET_QP_UNROLL for (int i = 0; i < N; ++i) z[i] += dc * w.J[c][i];
+                }
+                float ds[kMs];
+                for (int i = 0; i < M; ++i) ds[i] = 0.0f;
+                FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
+                    for (int i = 0; i < M; ++i) ds[i] += p.A(i, k) * z[k];
+                w.back_solve(d, r);
+                const bool dependent = !(d2 > detail::kDepTol2 * dd);  // also a zero row
+                // Partial step t1 = min lam_j / r_j over r_j > 0 (compared without dividing): the
+                // largest dual step keeping the active multipliers >= 0. For a dependent row r is
+                // its combination of active rows; rounding-level r_j must not count as positive
+                // there, or a contradictory pair would look feasible. (r_j = 0 for j >= q.)
+                int l = -1;
+                float lam_l = 0.0f, r_l = 1.0f;
+                FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
+                    const float rjj = r[j] * w.R[j][j];
+                    const bool positive = r[j] > 0.0f && (!dependent || rjj * rjj > detail::kDepTol2 * dd);
+                    if (positive && (l < 0 || w.lam[j] * r_l < lam_l * r[j])) l = j, lam_l = w.lam[j], r_l = r[j];
+                }
+                // Full step t2 = -slack / d2 puts x on the row (z^T a = d2); taken unless t1 < t2.
+                const bool full = !dependent && (l < 0 || !(lam_l * d2 < -s_pick * r_l));
+                if (dependent && l < 0) {  // no active row can give way: the rows contradict each other
+                    status = QpStatus::Infeasible;
+                    break;
+                }
+                const float t = full ? -s_pick / d2 : lam_l / r_l;
+                if (!dependent) {
+                    FLEET_QP_UNROLL for (int i = 0; i < N; ++i) w.x[i] += t * z[i];
+                    for (int i = 0; i < M; ++i) s[i] += t * (ds[i] * w.sc[i]);
+                    s_pick += t * d2;
+                }
+                FLEET_QP_UNROLL for (int j = 0; j < N; ++j) w.lam[j] = detail::pos_part(w.lam[j] - t * r[j]);
+                lam_p += t;
+                ++it;
+                if (full) {
+                    w.add(d, d2, pick, lam_p);
+                    break;
+                }
+                w.drop(l);
+            }
+        }
+
+        if (status != QpStatus::Optimal) break;
+        if (refines > 0 && it == it_round) break;  // the refined point holds
+        float xmax = 0.0f;
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xmax = max_f(xmax, abs_f(w.x[k]));
+        const bool drifted = w.q > 0 && xscale > detail::kRefineRatio * xmax;
+        if (refines == detail::kMaxRefines || !(drifted || h_ill_)) break;
+        w.refine(p, h_ill_);
+        ++refines;
+        w.slacks(p, s);
+        xscale = 0.0f;
         FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xscale = max_f(xscale, abs_f(w.x[k]));
-        // The most violated row beyond its tolerance. (A branch-free argmin measured slower:
-        // with most rows satisfied the compare is well predicted.)
-        const float tol_x = detail::kFeasTol * xscale;
-        int pick = -1;
-        float best = 0.0f;
-        for (int i = 0; i < M; ++i) {
-            const float v = s[i] + tol_x + w.tg[i];  // < 0: violated (never for NaN)
-            if (v < best) best = v, pick = i;
-        }
-        if (pick < 0) break;
-        float s_pick = s[pick];
-
-        float lam_p = 0.0f;  // multiplier of the row being added
-        for (;;) {
-            if (it >= kMaxIterations) {
-                status = QpStatus::IterationLimit;
-                break;
-            }
-            float d[kN], r[kN], z[kN];
-            w.project(p, pick, d);
-            float dd = 0.0f, d2 = 0.0f;
-            FLEET_QP_UNROLL for (int k = 0; k < N; ++k) {
-                dd += d[k] * d[k];
-                d2 += w.free[k] * d[k] * d[k];
-            }
-            // Primal direction z = J2 d2 and the slack change per unit step.
-            FLEET_QP_UNROLL for (int i = 0; i < N; ++i) z[i] = 0.0f;
-            FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
-                const float dc = w.free[c] * d[c];
-                FLEET_QP_UNROLL for (int i = 0; i < N; ++i) z[i] += dc * w.J[c][i];
-            }
-            float ds[kMs];
-            for (int i = 0; i < M; ++i) ds[i] = 0.0f;
-            FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
-                for (int i = 0; i < M; ++i) ds[i] += p.A(i, k) * z[k];
-            w.back_solve(d, r);
-            const bool dependent = !(d2 > detail::kDepTol2 * dd);  // also a zero row
-            // Partial step t1 = min lam_j / r_j over r_j > 0 (compared without dividing): the
-            // largest dual step keeping the active multipliers >= 0. For a dependent row r is
-            // its combination of active rows; rounding-level r_j must not count as positive
-            // there, or a contradictory pair would look feasible. (r_j = 0 for j >= q.)
-            int l = -1;
-            float lam_l = 0.0f, r_l = 1.0f;
-            FLEET_QP_UNROLL for (int j = 0; j < N; ++j) {
-                const float rjj = r[j] * w.R[j][j];
-                const bool positive = r[j] > 0.0f && (!dependent || rjj * rjj > detail::kDepTol2 * dd);
-                if (positive && (l < 0 || w.lam[j] * r_l < lam_l * r[j])) l = j, lam_l = w.lam[j], r_l = r[j];
-            }
-            // Full step t2 = -slack / d2 puts x on the row (z^T a = d2); taken unless t1 < t2.
-            const bool full = !dependent && (l < 0 || !(lam_l * d2 < -s_pick * r_l));
-            if (dependent && l < 0) {  // no active row can give way: the rows contradict each other
-                status = QpStatus::Infeasible;
-                break;
-            }
-            const float t = full ? -s_pick / d2 : lam_l / r_l;
-            if (!dependent) {
-                FLEET_QP_UNROLL for (int i = 0; i < N; ++i) w.x[i] += t * z[i];
-                for (int i = 0; i < M; ++i) s[i] += t * (ds[i] * w.sc[i]);
-                s_pick += t * d2;
-            }
-            FLEET_QP_UNROLL for (int j = 0; j < N; ++j) w.lam[j] = detail::pos_part(w.lam[j] - t * r[j]);
-            lam_p += t;
-            ++it;
-            if (full) {
-                w.add(d, d2, pick, lam_p);
-                break;
-            }
-            w.drop(l);
-        }
-    }
-
-    // One step of iterative refinement of the KKT system of the final active set, residuals
-    // from the original data: u = u0 + steps carries an absolute error of a few eps |u|_max
-    // (the largest iterate), large against |u| when the rows cancel most of u0; and with H
-    // ill-conditioned by correlation (Cholesky pivots lost to cancellation) u0 and the steps
-    // are not backward stable, so the stationarity residual Hu + f - A'lambda is corrected too.
-    // Correction for slack residual r and stationarity residual g:
-    //   du = J1 R^{-T} r - J2 J2^T g,   dlam = R^{-1} (R^{-T} r + J1^T g).
-    float xmax = 0.0f;
-    FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xmax = max_f(xmax, abs_f(w.x[k]));
-    const bool fix_stationarity = h_ill_;
-    if (status == QpStatus::Optimal &&
-        (fix_stationarity || (w.q > 0 && xscale > detail::kRefineRatio * xmax))) {
-        float res[kN], v[kN], dl[kN], e[kN] = {};
-        w.active_residual(p, w.x, res);
-        w.forward_solve(res, v);
-        if (fix_stationarity) {
-            float g[kN];
-            FLEET_QP_UNROLL for (int r = 0; r < N; ++r) {
-                float acc = p.f(r);
-                FLEET_QP_UNROLL for (int c = 0; c < N; ++c) acc += 0.5f * (p.H(r, c) + p.H(c, r)) * w.x[c];
-                g[r] = acc;
-            }
-            for (int j = 0; j < w.q; ++j) {
-                const float lj = w.lam[j] * w.sc[w.act[j]];
-                FLEET_QP_UNROLL for (int r = 0; r < N; ++r) g[r] -= p.A(w.act[j], r) * lj;
-            }
-            FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
-                float acc = 0.0f;
-                FLEET_QP_UNROLL for (int i = 0; i < N; ++i) acc += w.J[c][i] * g[i];
-                e[c] = acc;
-            }
-        }
-        float step[kN], vd[kN];
-        FLEET_QP_UNROLL for (int c = 0; c < N; ++c) {
-            step[c] = c < w.q ? v[c] : -e[c];
-            vd[c] = v[c] + e[c];  // back_solve ignores slots >= q
-        }
-        w.back_solve(vd, dl);
-        w.step(step);
-        FLEET_QP_UNROLL for (int j = 0; j < N; ++j) w.lam[j] = detail::pos_part(w.lam[j] + dl[j]);
     }
 
     // Report; a non-finite result (only when float overflows on extreme finite data) is
@@ -478,3 +505,4 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
 }  // namespace fleet::planner::qp
 
 #undef FLEET_QP_UNROLL
+#undef FLEET_QP_INLINE
