@@ -177,6 +177,18 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
             s.obstacles.push_back(o);
         }
         if (r.ok() && s.obstacles.size() > 16) r.fail("obstacles", "at most 16");
+        // At t = 0 no obstacle may cover the base (the UGVs start there) or touch another.
+        for (std::size_t i = 0; r.ok() && i < s.obstacles.size(); ++i) {
+            const ObstacleSpec& oi = s.obstacles[i];
+            const std::string p = "obstacles[" + std::to_string(i) + "]";
+            if (std::hypot(oi.x_m - s.base_x_m, oi.y_m - s.base_y_m) <= oi.radius_m) r.fail(p, "covers the base");
+            for (std::size_t j = 0; r.ok() && j < i; ++j) {
+                const ObstacleSpec& oj = s.obstacles[j];
+                if (std::hypot(oi.x_m - oj.x_m, oi.y_m - oj.y_m) <= oi.radius_m + oj.radius_m) {
+                    r.fail(p, "overlaps obstacles[" + std::to_string(j) + "]");
+                }
+            }
+        }
     }
     if (root.contains("coverage")) {
         const json& c = root.at("coverage");

@@ -86,6 +86,9 @@ TEST(Scenario, ErrorsNameTheOffendingValue) {
         {R"({"name": "a", "coverage": {"neighbours": "all"}})", "t.json: coverage.neighbours: must be bus or range"},
         {R"({"name": "a", "signals": [{"x": 1, "y": 2}]})", "t.json: signals[0].variance: missing"},
         {R"({"name": "a",)", "t.json: [json.exception.parse_error"},
+        {R"({"name": "a", "base": [80, 0], "obstacles": [{"x": 80, "y": 3, "r": 5}]})", "t.json: obstacles[0]: covers the base"},
+        {R"({"name": "a", "obstacles": [{"x": 50, "y": 50, "r": 5}, {"x": 58, "y": 50, "r": 4}]})",
+         "t.json: obstacles[1]: overlaps obstacles[0]"},
     };
     for (const Case& c : cases) {
         Scenario s;
