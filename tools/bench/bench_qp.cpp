@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "planner/qp/dense_qp.hpp"
+#include "planner/ugv_planner.hpp"
 
 using namespace fleet::planner::qp;
 
@@ -176,4 +177,40 @@ void BM_UgvQp(benchmark::State& state) {
 // (c) the same with 8 inter-vehicle rows (M = 16)
 BENCHMARK(BM_UgvQp<8>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
 BENCHMARK(BM_UgvQp<16>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
+// One whole UGV planner step (barrier, rows, QP, fallback checks) along a drive from the
+// base past the default scenario's three obstacles, the trajectory integrated in the loop.
+void BM_UgvPlannerStep(benchmark::State& state) {
+    using namespace fleet::planner;
+    const ObstacleState obs[3] = {{55.0f, 15.0f, 5.0f, 0.0f, 0.0f}, {80.0f, 22.0f, 5.0f, 0.0f, 0.0f},
+                                  {60.0f, 45.0f, 5.0f, 0.0f, 0.0f}};
+    UgvPlanner planner{PlannerParams{}};
+    float x = 80.0f, y = 0.0f;
+    int k = 0;
+    std::uint64_t iterations = 0, steps = 0;
+    for (auto _ : state) {
+        if (++k == 1000) {  // restart the drive: keep the obstacle phase in the sample
+            k = 0;
+            x = 80.0f;
+            y = 0.0f;
+            planner.reset();
+        }
+        PlannerInput in;
+        in.x_m = x;
+        in.y_m = y;
+        in.has_target = true;
+        in.target_x_m = 45.0f;
+        in.target_y_m = 80.0f;
+        in.obstacles = obs;
+        in.obstacle_count = 3;
+        const PlannerOutput out = planner.step(in);
+        benchmark::DoNotOptimize(out);
+        x += 0.1f * out.vel_x_mps;
+        y += 0.1f * out.vel_y_mps;
+        iterations += out.qp_iterations;
+        ++steps;
+    }
+    state.counters["qp_iterations"] = static_cast<double>(iterations) / static_cast<double>(steps);
+}
+BENCHMARK(BM_UgvPlannerStep);
+
 BENCHMARK_MAIN();
