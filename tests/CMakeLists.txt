@@ -20,6 +20,10 @@ function(fleet_add_cpputest name)
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABEL}")
 endfunction()
 
+# Tests that need the optimised build (off in host-debug, see tests/README.md).
+option(FLEET_VCAN_TESTS "Register the tests that need a vcan interface" ON)
+option(FLEET_SLOW_TESTS "Register the tests that need an optimised build" ON)
+
 add_subdirectory(support)
 add_subdirectory(codec)
 add_subdirectory(hal)

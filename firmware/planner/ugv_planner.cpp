@@ -9,6 +9,8 @@ namespace {
 bool finite2(float a, float b) { return std::isfinite(a) && std::isfinite(b); }
 
 constexpr float kMaxAbsPositionM = 1000.0f;
+constexpr float kDeadlockRangeM = 2.0f;  // barrier value below which head-on approaches are deflected
+constexpr float kHeadOnCos = 0.98f;      // within ~11 degrees of head-on
 
 bool position_ok(float x, float y) {
     return finite2(x, y) && std::fabs(x) <= kMaxAbsPositionM && std::fabs(y) <= kMaxAbsPositionM;
@@ -66,10 +68,22 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
             ++out.rejected_inputs;
             continue;
         }
-        obstacles_[n_obs++] = o;
-        if (target_ok && std::hypot(in.target_x_m - o.x_m, in.target_y_m - o.y_m) < o.radius_m + margin) {
-            out.flags |= kFlagTargetInObstacle;
+        // The margin is folded into the radius, shrunk where it would swallow the target:
+        // a target the UAVs placed near an obstacle stays reachable (x* keeps eps/2 of
+        // barrier), while the obstacle itself (r_o) is never given up.
+        float m = margin;
+        if (target_ok) {
+            const float clearance = std::hypot(in.target_x_m - o.x_m, in.target_y_m - o.y_m) - o.radius_m;
+            if (clearance <= 0.0f) {
+                out.flags |= kFlagTargetInObstacle;
+            } else if (clearance - 0.5f * params_.epsilon_m < m) {
+                const float room = clearance - 0.5f * params_.epsilon_m;
+                m = room > 0.0f ? room : 0.0f;
+            }
         }
+        ObstacleState inflated = o;
+        inflated.radius_m = o.radius_m + m;
+        obstacles_[n_obs++] = inflated;
     }
 
     // Nominal input: descent of the attractive potential towards x*, saturated (DESIGN §4).
@@ -84,6 +98,21 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
         }
         if (std::hypot(in.x_m - in.target_x_m, in.y_m - in.target_y_m) <= params_.epsilon_m) {
             out.flags |= kFlagTargetReached;
+        }
+    }
+    // Deadlock breaking: a CBF stops a UGV that drives straight at an obstacle's centre
+    // (u_nom anti-parallel to grad b, the only symmetric equilibrium). Near the barrier and
+    // head-on, the nominal input gets a tangential part, always passing the same way round.
+    // Not when the target lies inside an obstacle: there the UGV is to stop at the boundary.
+    out.barrier = composite_barrier(in.x_m, in.y_m, obstacles_, n_obs, 0.0f, params_.eta);  // margins folded in
+    const float u_norm = std::sqrt(ux_nom * ux_nom + uy_nom * uy_nom);
+    if (out.barrier.valid && out.barrier.b < kDeadlockRangeM && u_norm > 0.0f && !(out.flags & kFlagTargetInObstacle)) {
+        const float g = std::sqrt(out.barrier.grad_x * out.barrier.grad_x + out.barrier.grad_y * out.barrier.grad_y);
+        const float cos_a = g > 0.0f ? (ux_nom * out.barrier.grad_x + uy_nom * out.barrier.grad_y) / (u_norm * g) : 0.0f;
+        if (cos_a < -kHeadOnCos) {
+            const float tx = -out.barrier.grad_y / g, ty = out.barrier.grad_x / g;  // grad rotated +90 degrees
+            ux_nom += 0.5f * u_norm * tx;
+            uy_nom += 0.5f * u_norm * ty;
         }
     }
     out.nominal_x_mps = ux_nom;
@@ -101,7 +130,6 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
         problem_.b(r) = bound;
         ++r;
     };
-    out.barrier = composite_barrier(in.x_m, in.y_m, obstacles_, n_obs, margin, params_.eta);
     if (out.barrier.valid) {  // (20) with slack (22): grad b . u + db/dt >= -gamma b - delta
         row(out.barrier.grad_x, out.barrier.grad_y, 1.0f,
             -params_.gamma * gamma_scale * out.barrier.b - out.barrier.db_dt);

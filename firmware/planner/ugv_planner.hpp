@@ -52,7 +52,7 @@ enum PlannerFlag : std::uint16_t {
     kFlagTargetReached = 1u << 0,
     kFlagStoppedAtBoundary = 1u << 1,  ///< standing still short of the target (target inside an obstacle)
     kFlagAdvised = 1u << 2,
-    kFlagTargetInObstacle = 1u << 3,
+    kFlagTargetInObstacle = 1u << 3,   ///< the target lies inside an obstacle (r_o): unreachable
     kFlagQpFallback = 1u << 4,         ///< QP failed: braking
     kFlagBadInput = 1u << 5,           ///< own position invalid: braking
     kFlagNoTarget = 1u << 6,

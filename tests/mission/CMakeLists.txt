@@ -18,7 +18,6 @@ if(FLEET_VCAN_TESTS)
 endif()
 
 # The 100-run Monte Carlo of Tables 1 and 2 (optimised build only: minutes under ASan).
-option(FLEET_SLOW_TESTS "Register the tests that need an optimised build" ON)
 if(FLEET_SLOW_TESTS)
     add_test(NAME mission_monte_carlo_tables
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_monte_carlo.sh $<TARGET_FILE:fleet_monte_carlo>

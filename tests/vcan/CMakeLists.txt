@@ -1,7 +1,6 @@
 # Two processes over a real vcan0 (native, or inside User-Mode Linux via tools/vcan).
 # Off in the ASan preset: ASan reserves shadow memory far beyond the 512 GB address
 # space of a User-Mode Linux process, so these run from the host-release build.
-option(FLEET_VCAN_TESTS "Register the tests that need a vcan interface" ON)
 
 add_executable(vcan_peer vcan_peer.cpp)
 target_include_directories(vcan_peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
