@@ -1,8 +1,12 @@
-// fleet_sim --scenario FILE --out DIR [--iface vcan0] [--spec FILE | --no-monitor]
-// The simulator as its own process on a SocketCAN bus: time master in lockstep with the
-// node processes (fleet_node), traces into DIR (the bus log is candump's).
+// fleet_sim --scenario FILE --out DIR [--iface vcan0] [--spec FILE | --no-monitor] [--realtime]
+// The simulator as its own process on a SocketCAN bus: time master with the node
+// processes (fleet_node), traces into DIR (the bus log is candump's). Lockstep (default):
+// each tick waits for every live node's frames. --realtime: ticks are paced to the wall
+// clock on absolute deadlines; whatever has not arrived by a tick's end is counted missing
+// (late answers are counted too) and the vehicle stops for that tick (DESIGN §6).
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -63,12 +67,19 @@ int main(int argc, char** argv) {
     }
     const hal::TimeNs timeout = static_cast<hal::TimeNs>(s.node_timeout_ms) * hal::kNsPerMs;
     const int ticks = core.ticks_total();
+    const char* env_realtime = std::getenv("FLEET_SIM_REALTIME");  // set by tools/run_mission --realtime
+    const bool realtime = args.has("--realtime") || (env_realtime != nullptr && env_realtime[0] == '1');
+    const hal::TimeNs period = static_cast<hal::TimeNs>(s.tick_period_ms) * hal::kNsPerMs;
+    const hal::TimeNs start = clock.now_ns();
     hal::CanFrame f;
     for (int tick = 0; tick < ticks && !g_stop; ++tick) {
         core.send_inputs(tick);  // one socket: vcan delivers them before the SYNC below
         core.send_sync(tick);
-        const hal::TimeNs deadline = clock.now_ns() + timeout;
-        while (!core.outputs_complete(tick) && !g_stop) {
+        // Lockstep: until every answer is in (or the node timeout); real time: until the
+        // tick's absolute end, however many answers came.
+        const hal::TimeNs deadline = realtime ? start + static_cast<hal::TimeNs>(tick + 1) * period
+                                              : clock.now_ns() + timeout;
+        while ((realtime || !core.outputs_complete(tick)) && !g_stop) {
             const hal::CanStatus st = port.receive_until(f, deadline);
             if (st == hal::CanStatus::Timeout) break;
             if (st == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
@@ -85,8 +96,9 @@ int main(int argc, char** argv) {
     while (!g_stop && port.receive_until(f, end) == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
     traces.flush();
     const SimCounters& c = core.counters();
-    std::printf("fleet_sim: %d ticks, %llu frames sent, %llu missing, %u nodes lost, %u rejected frames\n", ticks,
-                static_cast<unsigned long long>(c.frames_sent), static_cast<unsigned long long>(c.missing_frames),
+    std::printf("fleet_sim: %d ticks (%s), %llu frames sent, %llu missing, %llu late, %u nodes lost, %u rejected frames\n",
+                ticks, realtime ? "real time" : "lockstep", static_cast<unsigned long long>(c.frames_sent),
+                static_cast<unsigned long long>(c.missing_frames), static_cast<unsigned long long>(c.late_frames),
                 c.nodes_lost_total, core.rejects().total());
     return g_stop ? 130 : 0;
 }
