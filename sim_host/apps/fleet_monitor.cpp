@@ -1,22 +1,17 @@
 // fleet_monitor --scenario FILE [--spec specs/phi.sastl] [--iface vcan0] [--ready-file PATH]
 // The SaSTL monitor node as its own process on a SocketCAN bus (hears every frame);
 // exits after its final report.
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/cli_args.hpp"
+#include "apps/process_control.hpp"
 #include "apps/node_params.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "scenario/mission_spec.hpp"
-
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
-}  // namespace
 
 int main(int argc, char** argv) {
     using namespace fleet;
@@ -35,8 +30,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_monitor: %s\n", error.c_str());
         return 2;
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
@@ -50,13 +44,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_monitor: %s\n", port.last_error());
         return 2;
     }
-    const std::string ready = args.get("--ready-file");
-    if (!ready.empty()) {
-        std::FILE* r = std::fopen(ready.c_str(), "w");
-        if (r != nullptr) std::fclose(r);
-    }
+    fleet::sim::touch_ready_file(args.get("--ready-file"));
     hal::CanFrame f;
-    while (!g_stop && !node->finished()) {
+    while (!fleet::sim::stop_requested() && !node->finished()) {
         const hal::CanStatus st = port.receive_until(f, clock.now_ns() + 60 * hal::kNsPerS);
         if (st == hal::CanStatus::Timeout) {
             std::fprintf(stderr, "fleet_monitor: no frame for 60 s, giving up\n");
@@ -76,5 +66,5 @@ int main(int argc, char** argv) {
     std::printf("fleet_monitor: %u samples, %u stale values, %u advice frames, %u rejected frames, max tick %.1f us\n",
                 node->counters().samples, node->counters().stale_values, node->counters().advice_sent,
                 node->rejects().total(), static_cast<double>(node->step_stats().max_ns()) / 1e3);
-    return g_stop ? 130 : 0;
+    return fleet::sim::stop_requested() ? 130 : 0;
 }

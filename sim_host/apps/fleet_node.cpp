@@ -2,20 +2,17 @@
 // One vehicle's firmware node as its own process on a SocketCAN bus: frames in, step on
 // SYNC, frames out; exits after the SYNC that ends the mission. PATH is created once
 // the node listens, so a launcher can start the time master only then.
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "apps/cli_args.hpp"
+#include "apps/process_control.hpp"
 #include "apps/node_params.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 
 namespace {
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
-
 bool is_final_sync(const hal::CanFrame& f) {
     fleet::can::SimSync s;
     std::uint8_t inst = 0;
@@ -42,8 +39,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_node: %s %ld is not in the scenario's fleet\n", role.c_str(), index);
         return 2;
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(4u << 20);
@@ -65,15 +61,11 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_node %s %ld: %s\n", role.c_str(), index, port.last_error());
         return 2;
     }
-    const std::string ready = args.get("--ready-file");
-    if (!ready.empty()) {
-        std::FILE* r = std::fopen(ready.c_str(), "w");
-        if (r != nullptr) std::fclose(r);
-    }
+    fleet::sim::touch_ready_file(args.get("--ready-file"));
     const hal::TimeNs idle_limit = 60 * hal::kNsPerS;  // no SYNC for a minute: the time master is gone
     hal::CanFrame f;
     bool ended = false;
-    while (!g_stop && !ended) {
+    while (!fleet::sim::stop_requested() && !ended) {
         const hal::CanStatus st = port.receive_until(f, clock.now_ns() + idle_limit);
         if (st == hal::CanStatus::Timeout) {
             std::fprintf(stderr, "fleet_node %s %ld: no frame for 60 s, giving up\n", role.c_str(), index);
@@ -89,5 +81,5 @@ int main(int argc, char** argv) {
     std::printf("fleet_node %s %ld: %u steps, mean %.1f us, max %.1f us, %u overruns, %u rejected frames\n",
                 role.c_str(), index, stats.count(), static_cast<double>(stats.mean_ns()) / 1e3,
                 static_cast<double>(stats.max_ns()) / 1e3, stats.overruns(), rejects);
-    return g_stop ? 130 : 0;
+    return fleet::sim::stop_requested() ? 130 : 0;
 }

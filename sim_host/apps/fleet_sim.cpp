@@ -4,7 +4,6 @@
 // each tick waits for every live node's frames. --realtime: ticks are paced to the wall
 // clock on absolute deadlines; whatever has not arrived by a tick's end is counted missing
 // (late answers are counted too) and the vehicle stops for that tick (DESIGN §6).
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,16 +12,12 @@
 #include <vector>
 
 #include "apps/cli_args.hpp"
+#include "apps/process_control.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "lockstep/sim_core.hpp"
 #include "scenario/mission_spec.hpp"
 #include "scenario/scenario_summary.hpp"
-
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
-}  // namespace
 
 int main(int argc, char** argv) {
     using namespace fleet::sim;
@@ -38,8 +33,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_sim: %s\n", error.c_str());
         return 2;
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
@@ -72,14 +66,14 @@ int main(int argc, char** argv) {
     const hal::TimeNs period = static_cast<hal::TimeNs>(s.tick_period_ms) * hal::kNsPerMs;
     const hal::TimeNs start = clock.now_ns();
     hal::CanFrame f;
-    for (int tick = 0; tick < ticks && !g_stop; ++tick) {
+    for (int tick = 0; tick < ticks && !fleet::sim::stop_requested(); ++tick) {
         core.send_inputs(tick);  // one socket: vcan delivers them before the SYNC below
         core.send_sync(tick);
         // Lockstep: until every answer is in (or the node timeout); real time: until the
         // tick's absolute end, however many answers came.
         const hal::TimeNs deadline = realtime ? start + static_cast<hal::TimeNs>(tick + 1) * period
                                               : clock.now_ns() + timeout;
-        while ((realtime || !core.outputs_complete(tick)) && !g_stop) {
+        while ((realtime || !core.outputs_complete(tick)) && !fleet::sim::stop_requested()) {
             const hal::CanStatus st = port.receive_until(f, deadline);
             if (st == hal::CanStatus::Timeout) break;
             if (st == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
@@ -93,12 +87,12 @@ int main(int argc, char** argv) {
     }
     // The monitor's final report answers the last SYNC.
     const hal::TimeNs end = clock.now_ns() + 1000 * hal::kNsPerMs;
-    while (!g_stop && port.receive_until(f, end) == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
+    while (!fleet::sim::stop_requested() && port.receive_until(f, end) == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
     traces.flush();
     const SimCounters& c = core.counters();
     std::printf("fleet_sim: %d ticks (%s), %llu frames sent, %llu missing, %llu late, %u nodes lost, %u rejected frames\n",
                 ticks, realtime ? "real time" : "lockstep", static_cast<unsigned long long>(c.frames_sent),
                 static_cast<unsigned long long>(c.missing_frames), static_cast<unsigned long long>(c.late_frames),
                 c.nodes_lost_total, core.rejects().total());
-    return g_stop ? 130 : 0;
+    return fleet::sim::stop_requested() ? 130 : 0;
 }
