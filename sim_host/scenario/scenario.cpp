@@ -4,6 +4,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <type_traits>
+#include <vector>
 
 namespace fleet::sim {
 
@@ -36,6 +38,12 @@ public:
             return;
         }
         const double d = v.get<double>();
+        if (std::is_integral<T>::value && d != std::floor(d)) {
+            std::ostringstream s;
+            s << "must be an integer (got " << d << ")";
+            fail(path, s.str());
+            return;
+        }
         if (!std::isfinite(d) || d < lo || d > hi) {
             std::ostringstream s;
             s << "must be in [" << lo << ", " << hi << "] (got " << d << ")";
@@ -43,6 +51,21 @@ public:
             return;
         }
         out = static_cast<T>(d);
+    }
+
+    /// Like number() for a range open at 0: (0, hi].
+    void positive(const json& obj, const std::string& parent, const char* key, double& out, double hi) {
+        const std::string path = parent.empty() ? key : parent + "." + key;
+        double d = out;
+        number(obj, parent, key, d, 0, hi);
+        if (!ok()) return;
+        if (!(d > 0)) {
+            std::ostringstream s;
+            s << "must be in (0, " << hi << "] (got " << d << ")";
+            fail(path, s.str());
+            return;
+        }
+        out = d;
     }
 
     void boolean(const json& obj, const std::string& parent, const char* key, bool& out) {
@@ -69,6 +92,10 @@ public:
 
     /// Rejects keys the format does not know (typos must not pass silently).
     void only(const json& obj, const std::string& path, std::initializer_list<const char*> keys) {
+        if (!obj.is_object()) {
+            fail(path, "must be an object");
+            return;
+        }
         for (auto it = obj.begin(); it != obj.end(); ++it) {
             bool known = false;
             for (const char* k : keys) known = known || it.key() == k;
@@ -95,15 +122,117 @@ void read_start(Reader& r, const json& obj, const char* key, StartSpec& out) {
     r.number(s, key, "spacing_m", out.spacing_m, 0.1, 50.0);
 }
 
+/// SAX pass that only tracks the JSON path, to say where the parser stopped.
+class PathLocator {
+public:
+    bool null() { return value(); }
+    bool boolean(bool) { return value(); }
+    bool number_integer(json::number_integer_t) { return value(); }
+    bool number_unsigned(json::number_unsigned_t) { return value(); }
+    bool number_float(json::number_float_t, const std::string&) { return value(); }
+    bool string(std::string&) { return value(); }
+    bool binary(json::binary_t&) { return value(); }
+    bool start_object(std::size_t) { return open(false); }
+    bool key(std::string& k) {
+        stack_.back().label = k;
+        return true;
+    }
+    bool end_object() { return close(); }
+    bool start_array(std::size_t) { return open(true); }
+    bool end_array() { return close(); }
+    bool parse_error(std::size_t, const std::string& token, const json::exception& e) {
+        // The offending token has not started a value yet: name the array slot it was to fill.
+        path_ = path(!stack_.empty() && stack_.back().array);
+        token_ = token;
+        id_ = e.id;
+        return false;
+    }
+
+    const std::string& where() const { return path_; }
+    const std::string& token() const { return token_; }
+    int id() const { return id_; }
+
+private:
+    struct Frame {
+        bool array = false;
+        std::size_t count = 0;
+        std::string label;  ///< key in an object, "[i]" in an array
+    };
+
+    bool value() {
+        if (!stack_.empty() && stack_.back().array) stack_.back().label = "[" + std::to_string(stack_.back().count++) + "]";
+        return true;
+    }
+    bool open(bool array) {
+        value();
+        stack_.push_back(Frame{array, 0, ""});
+        return true;
+    }
+    bool close() {
+        stack_.pop_back();
+        return true;
+    }
+    std::string path(bool next_slot) const {
+        std::string p;
+        for (std::size_t i = 0; i < stack_.size(); ++i) {
+            const Frame& f = stack_[i];
+            const bool last = i + 1 == stack_.size();
+            const std::string label = last && next_slot ? "[" + std::to_string(f.count) + "]" : f.label;
+            if (label.empty()) continue;
+            if (!f.array && !p.empty()) p += '.';
+            p += label;
+        }
+        return p.empty() ? "(root)" : p;
+    }
+
+    std::vector<Frame> stack_;
+    std::string path_, token_;
+    int id_ = 0;
+};
+
+/// The message for text that nlohmann refused: syntax errors keep its wording, a number
+/// beyond a double's range (id 406) names its path.
+std::string parse_failure(const std::string& text, const std::string& source, const json::exception& e) {
+    PathLocator loc;
+    json::sax_parse(text, &loc);
+    if (loc.id() == 406) return source + ": " + loc.where() + ": number does not fit a double (" + loc.token() + ")";
+    return source + ": " + e.what() + " (near " + loc.where() + ")";
+}
+
+/// monitor.advice; its warning_level_m is monitor.warning_level_m under a second name, so
+/// both given must agree.
+void read_advice(Reader& r, const json& c, bool level_given, Scenario& s) {
+    const char* p = "monitor.advice";
+    r.only(c, p, {"formula", "warning_level_m", "horizon_s", "clear_level_m", "trend_ticks", "margin_max_m",
+                  "margin_rate_mps", "barrier_floor_m", "gamma_scale"});
+    AdviceSpec& a = s.advice;
+    r.string(c, p, "formula", a.formula);
+    if (r.ok() && a.formula.empty()) r.fail("monitor.advice.formula", "must name a formula of the spec");
+    r.number(c, p, "warning_level_m", a.warning_level_m, 0, 100);
+    if (r.ok() && level_given && c.contains("warning_level_m") && a.warning_level_m != s.warning_level_m) {
+        std::ostringstream m;
+        m << "differs from monitor.warning_level_m (" << a.warning_level_m << " vs " << s.warning_level_m << ")";
+        r.fail("monitor.advice.warning_level_m", m.str());
+    }
+    s.warning_level_m = a.warning_level_m;
+    r.number(c, p, "horizon_s", a.horizon_s, 0, 100);
+    r.number(c, p, "clear_level_m", a.clear_level_m, 0, 100);
+    r.number(c, p, "trend_ticks", a.trend_ticks, 2, 16);
+    r.number(c, p, "margin_max_m", a.margin_max_m, 0, 2.5);
+    r.positive(c, p, "margin_rate_mps", a.margin_rate_mps, 10);
+    r.number(c, p, "barrier_floor_m", a.barrier_floor_m, 0, 1);
+    r.positive(c, p, "gamma_scale", a.gamma_scale, 1);
+}
+
 }  // namespace
 
 bool parse_scenario(const std::string& text, const std::string& source, Scenario& out, std::string& error) {
     error.clear();
     json root;
-    try {  // host-only code: nlohmann reports syntax errors by exception
+    try {  // host-only code: nlohmann reports syntax errors and number overflow by exception
         root = json::parse(text);
-    } catch (const json::parse_error& e) {
-        error = source + ": " + e.what();
+    } catch (const json::exception& e) {
+        error = parse_failure(text, source, e);
         return false;
     }
     Reader r(source, error);
@@ -114,7 +243,7 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
     Scenario s;
     r.only(root, "", {"name", "description", "seed", "uavs", "ugvs", "tick_period_ms", "t_c_s", "t_f_s", "epsilon_m",
                       "base", "uav_start", "ugv_start", "signals", "obstacles", "coverage", "planner", "monitor",
-                      "node_timeout_ms"});
+                      "noise", "node_timeout_ms"});
     r.string(root, "", "name", s.name, true);
     r.string(root, "", "description", s.description);
     r.number(root, "", "seed", s.seed, 0, 4294967295.0);
@@ -226,13 +355,35 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
     }
     if (root.contains("monitor")) {
         const json& c = root.at("monitor");
-        r.only(c, "monitor", {"mode", "warning_level_m"});
+        r.only(c, "monitor", {"mode", "warning_level_m", "advice", "target_in_obstacle", "target_clearance_m"});
         std::string mode = "monitored";
         r.string(c, "monitor", "mode", mode);
         if (mode == "monitored") s.monitor_mode = MonitorMode::Monitored;
         else if (mode == "baseline") s.monitor_mode = MonitorMode::Baseline;
         else r.fail("monitor.mode", "must be monitored or baseline (got " + mode + ")");
         r.number(c, "monitor", "warning_level_m", s.warning_level_m, 0, 100);
+        s.advice.warning_level_m = s.warning_level_m;
+        if (r.ok() && c.contains("advice")) read_advice(r, c.at("advice"), c.contains("warning_level_m"), s);
+        std::string policy = "stop";
+        r.string(c, "monitor", "target_in_obstacle", policy);
+        if (policy == "stop") s.target_in_obstacle = TargetPolicy::Stop;
+        else if (policy == "project") s.target_in_obstacle = TargetPolicy::Project;
+        else if (policy == "reach") s.target_in_obstacle = TargetPolicy::Reach;
+        else r.fail("monitor.target_in_obstacle", "must be stop, project or reach (got " + policy + ")");
+        r.number(c, "monitor", "target_clearance_m", s.target_clearance_m, 0, 5);
+    }
+    if (root.contains("noise")) {
+        const json& c = root.at("noise");
+        r.only(c, "noise", {"position_sd_m", "disturbance_sd_mps", "obstacle_position_sd_m"});
+        r.number(c, "noise", "position_sd_m", s.noise.position_sd_m, 0, 1);
+        r.number(c, "noise", "disturbance_sd_mps", s.noise.disturbance_sd_mps, 0, 2);
+        r.number(c, "noise", "obstacle_position_sd_m", s.noise.obstacle_position_sd_m, 0, 1);
+    }
+    // Also when only monitor.warning_level_m moved: the hysteresis band must stay open.
+    if (r.ok() && !(s.advice.clear_level_m > s.advice.warning_level_m)) {
+        std::ostringstream m;
+        m << "must be > warning_level_m (" << s.advice.clear_level_m << " <= " << s.advice.warning_level_m << ")";
+        r.fail("monitor.advice.clear_level_m", m.str());
     }
     const float period_s = static_cast<float>(s.tick_period_ms) / 1000.0f;
     s.coverage.period_s = period_s;

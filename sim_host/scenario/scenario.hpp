@@ -28,6 +28,29 @@ struct StartSpec {
 
 enum class MonitorMode : std::uint8_t { Monitored, Baseline };
 
+/// What the fleet does with a handoff target that lies inside or next to an obstacle.
+enum class TargetPolicy : std::uint8_t { Stop, Project, Reach };
+
+/// Monitored mode: the monitor's advice policy (firmware/nodes, paper Table 2 "proactive adjustment").
+struct AdviceSpec {
+    std::string formula = "phi3";   ///< formula whose per-UGV robustness drives the advice (a name of the spec)
+    double warning_level_m = 0.5;   ///< advise when a UGV's robustness is below this ...
+    double horizon_s = 3.0;         ///< ... or is predicted to reach 0 within this horizon
+    double clear_level_m = 1.0;     ///< hysteresis: clear only above this (> warning_level_m)
+    int trend_ticks = 10;           ///< samples in the least-squares trend (2..16)
+    double margin_max_m = 0.4;      ///< extra obstacle margin asked for (0..2.5, the CAN field's range)
+    double margin_rate_mps = 0.25;  ///< ramp rate of that margin
+    double barrier_floor_m = 0.02;  ///< ramping keeps the barrier at the current state >= this
+    double gamma_scale = 0.5;       ///< class-K gain multiplier when critical, (0, 1]
+};
+
+/// Seeded measurement noise and disturbances (0 = exact). Nodes see them only through frames.
+struct NoiseSpec {
+    double position_sd_m = 0;           ///< per axis on every UAV_State/UGV_State sent (the true state is unchanged)
+    double disturbance_sd_mps = 0;      ///< per axis on each vehicle's applied command, after the plant's clamp
+    double obstacle_position_sd_m = 0;  ///< per axis on the obstacle centre of each SIM_ObstacleSense
+};
+
 struct Scenario {
     std::string name;
     std::string description;
@@ -47,6 +70,11 @@ struct Scenario {
     planner::PlannerParams planner;
     MonitorMode monitor_mode = MonitorMode::Monitored;
     double warning_level_m = 0.5;  ///< monitored mode: advise a UGV whose phi3 robustness falls below this
+                                   ///< (the loader keeps it equal to advice.warning_level_m)
+    AdviceSpec advice;
+    TargetPolicy target_in_obstacle = TargetPolicy::Stop;
+    double target_clearance_m = 0.05;  ///< added to r_o + margin when checking a handoff target
+    NoiseSpec noise;
     int node_timeout_ms = 2000;    ///< lockstep: how long the time master waits for a node's frames
 
     int ticks_to_tc() const { return static_cast<int>(t_c_s * 1000.0 / tick_period_ms + 0.5); }

@@ -1,6 +1,7 @@
 #include "world/world.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace fleet::sim {
 
@@ -31,13 +32,59 @@ std::vector<Body> place(const StartSpec& start, int n, double base_x, double bas
 }
 }  // namespace
 
-World::World(const Scenario& s) : scenario_(s), obstacles_(s.obstacles) {
+std::uint32_t noise_seed(std::uint32_t scenario_seed, std::uint32_t kind) {
+    return scenario_seed * 1000003u + kind;  // wraps mod 2^32, the same everywhere
+}
+
+void GaussianStream::pair(double& a, double& b) {
+    constexpr double kTwoPi = 6.283185307179586476925;
+    // (k + 0.5) / 2^32 lies in (0, 1): the logarithm never sees 0.
+    const double u1 = (static_cast<double>(rng_()) + 0.5) / 4294967296.0;
+    const double u2 = (static_cast<double>(rng_()) + 0.5) / 4294967296.0;
+    const double r = sd_ * std::sqrt(-2.0 * std::log(u1));
+    a = r * std::cos(kTwoPi * u2);
+    b = r * std::sin(kTwoPi * u2);
+}
+
+World::World(const Scenario& s)
+    : scenario_(s),
+      obstacles_(s.obstacles),
+      position_noise_(noise_seed(s.seed, 1), s.noise.position_sd_m),
+      disturbance_(noise_seed(s.seed, 2), s.noise.disturbance_sd_mps),
+      obstacle_noise_(noise_seed(s.seed, 3), s.noise.obstacle_position_sd_m) {
     std::mt19937 rng(s.seed);
     uavs_ = place(s.uav_start, s.uavs, s.base_x_m, s.base_y_m, rng);
     ugvs_ = place(s.ugv_start, s.ugvs, s.base_x_m, s.base_y_m, rng);
     const std::size_t things = s.signals.size() + s.obstacles.size();
     last_told_.assign(static_cast<std::size_t>(s.uavs), std::vector<int>(things, -1));
+    report();
 }
+
+void World::report() {
+    const auto measure = [this](const std::vector<Body>& bodies, std::vector<Position>& out) {
+        out.resize(bodies.size());
+        for (std::size_t i = 0; i < bodies.size(); ++i) {
+            out[i] = Position{bodies[i].x_m, bodies[i].y_m};
+            if (!position_noise_.active()) continue;
+            double nx = 0, ny = 0;
+            position_noise_.pair(nx, ny);
+            out[i].x_m += nx;
+            out[i].y_m += ny;
+        }
+    };
+    measure(uavs_, reported_uavs_);
+    measure(ugvs_, reported_ugvs_);
+}
+
+double World::true_clearance_m() const {
+    double m = std::numeric_limits<double>::infinity();
+    for (const Body& b : ugvs_) {
+        for (const ObstacleSpec& o : obstacles_) m = std::fmin(m, std::hypot(b.x_m - o.x_m, b.y_m - o.y_m) - o.radius_m);
+    }
+    return m;
+}
+
+void World::sample_true_clearance() { min_true_clearance_m_ = std::fmin(min_true_clearance_m_, true_clearance_m()); }
 
 void World::command_uav(int i, double vx, double vy) {
     Body& b = uavs_[static_cast<std::size_t>(i)];
@@ -73,18 +120,27 @@ void World::command_ugv(int i, double vx, double vy) {
 }
 
 void World::advance(double dt_s) {
-    for (Body& b : uavs_) {
-        b.x_m += b.vel_x_mps * dt_s;
-        b.y_m += b.vel_y_mps * dt_s;
-    }
-    for (Body& b : ugvs_) {
-        b.x_m += b.vel_x_mps * dt_s;
-        b.y_m += b.vel_y_mps * dt_s;
-    }
+    // The disturbance acts on the plant after the clamp: the vehicle can be pushed past its limit.
+    const auto integrate = [&](std::vector<Body>& bodies) {
+        for (Body& b : bodies) {
+            double vx = b.vel_x_mps, vy = b.vel_y_mps;
+            if (disturbance_.active()) {
+                double dx = 0, dy = 0;
+                disturbance_.pair(dx, dy);
+                vx += dx;
+                vy += dy;
+            }
+            b.x_m += vx * dt_s;
+            b.y_m += vy * dt_s;
+        }
+    };
+    integrate(uavs_);
+    integrate(ugvs_);
     for (ObstacleSpec& o : obstacles_) {
         o.x_m += o.vel_x_mps * dt_s;
         o.y_m += o.vel_y_mps * dt_s;
     }
+    report();
 }
 
 void World::sense(int tick, int refresh_ticks, std::vector<Sighting>& out) {
@@ -97,7 +153,7 @@ void World::sense(int tick, int refresh_ticks, std::vector<Sighting>& out) {
             const SignalSpec& s = scenario_.signals[k];
             if (told[k] < 0 && std::hypot(s.x_m - a.x_m, s.y_m - a.y_m) <= rs) {
                 told[k] = tick;
-                out.push_back(Sighting{static_cast<int>(i), false, static_cast<int>(k)});
+                out.push_back(Sighting{static_cast<int>(i), false, static_cast<int>(k), s.x_m, s.y_m});
             }
         }
         for (std::size_t k = 0; k < obstacles_.size(); ++k) {
@@ -107,7 +163,14 @@ void World::sense(int tick, int refresh_ticks, std::vector<Sighting>& out) {
             const bool due = t < 0 || (moving && tick - t >= refresh_ticks);
             if (due && std::hypot(o.x_m - a.x_m, o.y_m - a.y_m) - o.radius_m <= rs) {
                 t = tick;
-                out.push_back(Sighting{static_cast<int>(i), true, static_cast<int>(k)});
+                Sighting seen{static_cast<int>(i), true, static_cast<int>(k), o.x_m, o.y_m};
+                if (obstacle_noise_.active()) {  // drawn per sighting
+                    double nx = 0, ny = 0;
+                    obstacle_noise_.pair(nx, ny);
+                    seen.x_m += nx;
+                    seen.y_m += ny;
+                }
+                out.push_back(seen);
             }
         }
     }
