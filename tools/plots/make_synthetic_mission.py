@@ -7,7 +7,10 @@ The paper's setting (20 UAVs, 20 UGVs, 3 signals, 3 obstacles of radius 5 m, bas
 UAVs start at random and settle on points near the signals, their centroids leading them; at
 t_c every UGV drives from the base to one of these points along a straight line with a detour
 waypoint beside each obstacle in the way, corners rounded; the robustness bounds are those of
-an online monitor of phi1..phi4 (and their conjunction "phi") evaluated on these traces at 1 Hz.
+an online monitor of phi1..phi4 (and their conjunction "phi") evaluated on these traces every
+0.1 s tick: the aggregate every tick, per-UGV phi3 margins every tick from t_c, the other
+per-member rows every 1 s. Two UAVs settle inside an obstacle or its margin; their UGVs' targets
+are pushed out of it and listed in target_corrections.csv.
 """
 import argparse
 import csv
@@ -18,16 +21,21 @@ from pathlib import Path
 
 import numpy as np
 
-from mission_data import REPORT_COLUMNS, ROBUSTNESS_COLUMNS, UAV_COLUMNS, UGV_COLUMNS
+from mission_data import (CORRECTION_COLUMNS, REPORT_COLUMNS, ROBUSTNESS_COLUMNS, UAV_COLUMNS,
+                          UGV_COLUMNS)
 
 DOMAIN, T_C, T_F, EPSILON, SENSING_RADIUS = 100.0, 100.0, 200.0, 0.15, 50.0
 BASE = (80.0, 0.0)
 SIGNALS = [(25.0, 25.0, 10.0), (80.0, 40.0, math.sqrt(110.0)), (40.0, 80.0, math.sqrt(150.0))]
 OBSTACLES = [(53.0, 14.0, 5.0), (79.0, 22.0, 5.0), (57.0, 52.0, 5.0)]
 UAVS_PER_SIGNAL = (7, 6, 7)
-DT, MONITOR_DT = 0.1, 1.0
+DT, MONITOR_DT, AGENT_ROW_DT = 0.1, 0.1, 1.0
 FLAG_TARGET_REACHED, FLAG_ADVISED, FLAG_NO_TARGET = 1, 4, 64
 QP_OPTIMAL, QP_NOT_RUN = 0, 3
+# Two UAVs settle where no UGV may stop (UAVs fly over obstacles): (signal, obstacle, distance
+# from the obstacle's centre towards the signal, reason). Their UGVs get corrected targets.
+MISPLACED = [(1, 1, 2.0, "inside_obstacle"), (1, 2, 5.6, "inside_margin")]
+SAFETY_MARGIN_M = 2.0
 
 
 def scenario(seed):
@@ -46,11 +54,29 @@ def obstacle_clearance(points):
                   axis=0)
 
 
+def toward(origin, point):
+    """Unit vector from origin to point."""
+    d = np.asarray(point, float) - np.asarray(origin, float)
+    return d / np.hypot(*d)
+
+
+def corrected_target(point, obstacle):
+    """point pushed radially out of the obstacle to SAFETY_MARGIN_M beyond its boundary."""
+    x, y, r = OBSTACLES[obstacle]
+    return np.array([x, y]) + (r + SAFETY_MARGIN_M) * toward((x, y), point)
+
+
 def final_points(rng):
-    """Spread points around each signal, apart from each other and clear of the obstacles."""
-    points = []
-    for (sx, sy, sigma), count in zip(SIGNALS, UAVS_PER_SIGNAL):
-        placed = 0
+    """Spread points around each signal, apart from each other and clear of the obstacles,
+    except the MISPLACED ones; also {point index: (obstacle, reason)} for those."""
+    points, misplaced = [], {}
+    for n, ((sx, sy, sigma), count) in enumerate(zip(SIGNALS, UAVS_PER_SIGNAL)):
+        for signal, obstacle, distance, reason in MISPLACED:
+            if signal == n:
+                x, y, _ = OBSTACLES[obstacle]
+                misplaced[len(points)] = (obstacle, reason)
+                points.append(np.array([x, y]) + distance * toward((x, y), (sx, sy)))
+        placed = sum(m[0] == n for m in MISPLACED)
         while placed < count:
             radius, angle = rng.uniform(0.2, 1.5) * sigma, rng.uniform(0, 2 * math.pi)
             p = np.array([sx + radius * math.cos(angle), sy + radius * math.sin(angle)])
@@ -58,7 +84,7 @@ def final_points(rng):
                     and all(np.hypot(*(p - q)) > 5 for q in points)):
                 points.append(p)
                 placed += 1
-    return np.array(points)
+    return np.array(points), misplaced
 
 
 def assign_start_positions(rng, finals):
@@ -184,13 +210,10 @@ def conjunction(bounds):
     return lower.min(axis=0), upper.min(axis=0), combined
 
 
-def per_agent(bounds):
-    """{agent: (lower, upper, verdict)} from agent x tick arrays."""
-    return {i: tuple(b[i] for b in bounds) for i in range(len(bounds[0]))}
-
-
 def monitor(uav_pos, uav_centroid, ugv_pos, targets, t):
-    """{formula: {agent: (lower, upper, verdict)}}, agent -1 being the aggregate."""
+    """{formula: (aggregate, members, bodies)}: the aggregate's (lower, upper, verdict) per
+    tick; the members' bounds of the outermost binder body (member x tick arrays; None for the
+    conjunction "phi"); for phi3 the instantaneous per-UGV margins, for the others None."""
     signal_distance = np.array([np.min(np.hypot(uav_pos[..., 0] - x, uav_pos[..., 1] - y), axis=0)
                                 for x, y, _ in SIGNALS])
     three_sigma = np.array([3 * s for _, _, s in SIGNALS])[:, None]
@@ -198,24 +221,28 @@ def monitor(uav_pos, uav_centroid, ugv_pos, targets, t):
     phi2_rho = EPSILON - np.hypot(*(uav_pos - uav_centroid).transpose(2, 0, 1))
     phi3_rho = np.array([obstacle_clearance(p) for p in ugv_pos])
     phi4_rho = EPSILON - np.hypot(*(ugv_pos - targets[:, None, :]).transpose(2, 0, 1))
-    result = {"phi1": per_agent(eventually(phi1_rho, t, 0, T_C, three_sigma)),
-              "phi2": per_agent(eventually(phi2_rho, t, 0, T_C, EPSILON)),
-              "phi3": per_agent(always(phi3_rho, t, T_C, T_F, -max(r for *_, r in OBSTACLES))),
-              "phi4": per_agent(eventually(phi4_rho, t, T_C, T_F, EPSILON))}
-    result["phi1"][-1] = tuple(b[0] for b in eventually(phi1_rho.min(axis=0)[None], t, 0, T_C,
-                                                         three_sigma.min()))
+    members = {"phi1": eventually(phi1_rho, t, 0, T_C, three_sigma),
+               "phi2": eventually(phi2_rho, t, 0, T_C, EPSILON),
+               "phi3": always(phi3_rho, t, T_C, T_F, -max(r for *_, r in OBSTACLES)),
+               "phi4": eventually(phi4_rho, t, T_C, T_F, EPSILON)}
+    # phi1 is F[0, t_c] forall signals: its aggregate is F of the minimum over signals, not
+    # the minimum of the per-signal F bounds (those are its per-signal rows).
+    aggregate = {"phi1": tuple(b[0] for b in eventually(phi1_rho.min(axis=0)[None], t, 0, T_C,
+                                                        three_sigma.min()))}
     for name in ("phi2", "phi3", "phi4"):
-        result[name][-1] = conjunction(list(result[name].values()))
-    result["phi"] = {-1: conjunction(series[-1] for series in result.values())}
+        aggregate[name] = conjunction(list(zip(*members[name])))
+    aggregate["phi"] = conjunction(aggregate.values())
+    result = {name: (aggregate[name], members.get(name), phi3_rho if name == "phi3" else None)
+              for name in aggregate}
     return result
 
 
 def report_row(name, series, t):
-    """After t_f every window has closed, so lower == upper: the final robustness."""
-    lower, _, verdict = series[-1]
+    """After t_f every window has closed, so lower == upper: the final robustness; the deciding
+    agent is the member with the lowest final bound."""
+    (lower, _, verdict), members, _ = series
     decided = np.flatnonzero(verdict != "open")
-    agents = [a for a in series if a >= 0]
-    agent = min(agents, key=lambda a: series[a][0][-1]) if agents else -1
+    agent = int(np.argmin(members[0][:, -1])) if members is not None else -1
     return [name, f"{lower[-1]:.6g}", verdict[-1], agent,
             f"{t[decided[0]]:.1f}" if len(decided) else ""]
 
@@ -257,26 +284,52 @@ def ugv_rows(t, positions, targets):
 
 
 def robustness_rows(t, result):
-    for k, tk in enumerate(t):
-        for name, series in result.items():
-            for agent in sorted(series):
-                lower, upper, verdict = (b[k] for b in series[agent])
-                yield [f"{tk:.1f}", name, agent, f"{lower:.6g}", f"{upper:.6g}", verdict]
+    """Aggregate rows every tick; per-member rows as the monitor node writes them: phi3's
+    instantaneous margins every tick from t_c, the Eventually bounds every AGENT_ROW_DT from
+    their window's start."""
+    order = {name: n for n, name in enumerate(result)}
+    rows = []
+    every = int(round(AGENT_ROW_DT / MONITOR_DT))
+    for name, (aggregate, members, bodies) in result.items():
+        rows += [(k, order[name], -1, aggregate[0][k], aggregate[1][k], aggregate[2][k])
+                 for k in range(len(t))]
+        if members is None:
+            continue
+        opens = T_C if name in ("phi3", "phi4") else 0.0
+        ticks = np.flatnonzero(t >= opens - 1e-9)
+        if bodies is not None:
+            rows += [(k, order[name], i, v, v, "satisfied" if v >= 0 else "violated")
+                     for k in ticks for i, v in enumerate(bodies[:, k])]
+            continue
+        lower, upper, verdict = members
+        rows += [(k, order[name], i, lower[i, k], upper[i, k], verdict[i, k])
+                 for k in ticks[(ticks - ticks[0]) % every == 0] for i in range(len(lower))]
+    for k, n, agent, lower, upper, verdict in sorted(rows, key=lambda r: r[:3]):
+        yield [f"{t[k]:.1f}", list(order)[n], agent, f"{lower:.6g}", f"{upper:.6g}", verdict]
+
+
+def correction_rows(handed_off, targets, misplaced):
+    """One correction per misplaced UAV point, at the handoff."""
+    for i, (_, reason) in sorted(misplaced.items()):
+        yield [f"{T_C:.1f}", i, number(handed_off[i, 0]), number(handed_off[i, 1]),
+               number(targets[i, 0]), number(targets[i, 1]), reason]
 
 
 def write_mission(out_dir, seed):
     rng = np.random.default_rng(seed)
-    finals = final_points(rng)
+    finals, misplaced = final_points(rng)
     t_uav = np.round(np.arange(0, T_C + DT / 2, DT), 1)
     t_ugv = np.round(np.arange(0, T_F + DT / 2, DT), 1)
     uav_pos, uav_centroid = uav_motion(rng, assign_start_positions(rng, finals), finals, t_uav)
-    targets = uav_pos[:, -1, :]
+    targets = uav_pos[:, -1, :].copy()
+    for i, (obstacle, _) in misplaced.items():
+        targets[i] = corrected_target(targets[i], obstacle)
     ugv_pos = ugv_motion(rng, targets, t_ugv)
 
-    t_mon = np.arange(0, T_F + MONITOR_DT / 2, MONITOR_DT)
-    uav_idx = np.minimum(np.searchsorted(t_uav, t_mon), len(t_uav) - 1)
+    t_mon = np.round(np.arange(0, T_F + MONITOR_DT / 2, MONITOR_DT), 1)
+    uav_idx = np.minimum(np.searchsorted(t_uav, t_mon - 1e-9), len(t_uav) - 1)
     result = monitor(uav_pos[:, uav_idx], uav_centroid[:, uav_idx],
-                     ugv_pos[:, np.searchsorted(t_ugv, t_mon)], targets, t_mon)
+                     ugv_pos[:, np.searchsorted(t_ugv, t_mon - 1e-9)], targets, t_mon)
 
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "scenario.json").write_text(json.dumps(scenario(seed), indent=2) + "\n")
@@ -285,6 +338,8 @@ def write_mission(out_dir, seed):
     write_csv(out_dir / "robustness.csv", ROBUSTNESS_COLUMNS, robustness_rows(t_mon, result))
     write_csv(out_dir / "report.csv", REPORT_COLUMNS,
               [report_row(name, series, t_mon) for name, series in result.items()])
+    write_csv(out_dir / "target_corrections.csv", CORRECTION_COLUMNS,
+              correction_rows(uav_pos[:, -1, :], targets, misplaced))
 
 
 def main():

@@ -1,4 +1,5 @@
-"""Reads and checks a mission output folder (scenario.json and the four CSV files).
+"""Reads and checks a mission output folder (scenario.json, the four CSV files and, when
+present, target_corrections.csv).
 
   load_mission(out_dir) -> Mission     raises MissionInputError naming the file and line
 
@@ -13,10 +14,13 @@ from pathlib import Path
 import numpy as np
 
 VERDICTS = ("open", "satisfied", "violated", "unknown")
+CORRECTION_REASONS = ("inside_obstacle", "inside_margin", "moving_track")
+CHOICES = {"verdict": VERDICTS, "reason": CORRECTION_REASONS}
 
 # Column kinds: "finite" a finite number, "optional" a finite number or empty/nan,
 # "extended" any number including +-inf and nan, "index" an integer >= 0, "agent" an integer
-# >= -1 (-1: the aggregate over agents), "name" a non-empty string, "verdict" one of VERDICTS.
+# >= -1 (-1: the aggregate over agents), "name" a non-empty string, "verdict" and "reason" one
+# of CHOICES[kind].
 UAV_COLUMNS = {"t_s": "finite", "uav": "index", "x_m": "finite", "y_m": "finite",
                "centroid_x_m": "optional", "centroid_y_m": "optional", "mass_log10": "extended"}
 UGV_COLUMNS = {"t_s": "finite", "ugv": "index", "x_m": "finite", "y_m": "finite",
@@ -26,9 +30,14 @@ ROBUSTNESS_COLUMNS = {"t_s": "finite", "formula": "name", "agent": "agent",
                       "lower": "extended", "upper": "extended", "verdict": "verdict"}
 REPORT_COLUMNS = {"formula": "name", "robustness": "extended", "verdict": "verdict",
                   "agent": "agent", "decided_at_s": "optional"}
+CORRECTION_COLUMNS = {"t_s": "finite", "ugv": "index", "original_x_m": "finite",
+                      "original_y_m": "finite", "corrected_x_m": "finite",
+                      "corrected_y_m": "finite", "reason": "reason"}
 
 CSV_FILES = {"uav_trace.csv": UAV_COLUMNS, "ugv_trace.csv": UGV_COLUMNS,
              "robustness.csv": ROBUSTNESS_COLUMNS, "report.csv": REPORT_COLUMNS}
+# Absent file, or a header without rows: nothing of that kind happened in the mission.
+OPTIONAL_CSV_FILES = {"target_corrections.csv": CORRECTION_COLUMNS}
 
 
 class MissionInputError(Exception):
@@ -76,6 +85,7 @@ class Mission:
     ugv: dict
     robustness: dict
     report: dict
+    corrections: dict  # target_corrections.csv; empty arrays when the file is absent
 
 
 def _to_number(text, convert):
@@ -88,11 +98,11 @@ def _to_number(text, convert):
 def _parse_cell(text, kind):
     """The value of one CSV field of the given kind; ValueError saying why it does not fit."""
     text = text.strip()
-    if kind in ("name", "verdict"):
+    if kind == "name" or kind in CHOICES:
         if not text:
             raise ValueError("is empty")
-        if kind == "verdict" and text not in VERDICTS:
-            raise ValueError(f"is not one of {', '.join(VERDICTS)}")
+        if kind in CHOICES and text not in CHOICES[kind]:
+            raise ValueError(f"is not one of {', '.join(CHOICES[kind])}")
         return text
     if kind in ("index", "agent"):
         value = _to_number(text, int)
@@ -108,13 +118,14 @@ def _parse_cell(text, kind):
 
 
 def _column_array(values, kind):
-    if kind in ("name", "verdict"):
+    if kind == "name" or kind in CHOICES:
         return np.array(values, dtype=object)
     return np.array(values, dtype=np.int64 if kind in ("index", "agent") else np.float64)
 
 
-def read_csv(path, columns):
-    """{column: numpy array} for the required columns of a CSV file with a header line."""
+def read_csv(path, columns, allow_empty=False):
+    """{column: numpy array} for the required columns of a CSV file with a header line;
+    allow_empty accepts a file with the header only (empty arrays)."""
     try:
         handle = open(path, newline="")
     except OSError as e:
@@ -143,7 +154,7 @@ def read_csv(path, columns):
                 except ValueError as e:
                     raise MissionInputError(f"{path} line {reader.line_num}: {column} = "
                                             f"{field.strip()!r} {e}") from None
-    if not values[next(iter(columns))]:
+    if not values[next(iter(columns))] and not allow_empty:
         raise MissionInputError(f"{path}: no data rows after the header")
     return {c: _column_array(v, columns[c]) for c, v in values.items()}
 
@@ -213,5 +224,10 @@ def load_mission(out_dir):
         raise MissionInputError(f"{out_dir}: not a directory")
     scenario = read_scenario(out_dir / "scenario.json")
     tables = {name: read_csv(out_dir / name, columns) for name, columns in CSV_FILES.items()}
+    for name, columns in OPTIONAL_CSV_FILES.items():
+        path = out_dir / name
+        tables[name] = read_csv(path, columns, allow_empty=True) if path.exists() else \
+            {c: _column_array([], kind) for c, kind in columns.items()}
     return Mission(scenario=scenario, uav=tables["uav_trace.csv"], ugv=tables["ugv_trace.csv"],
-                   robustness=tables["robustness.csv"], report=tables["report.csv"])
+                   robustness=tables["robustness.csv"], report=tables["report.csv"],
+                   corrections=tables["target_corrections.csv"])

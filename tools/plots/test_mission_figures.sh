@@ -1,8 +1,10 @@
 #!/bin/bash
 # Makes a synthetic mission in a temporary folder, draws its figures and summary, and checks
-# them: every PNG exists, is a PNG and is larger than 10 kB; summary.md has the report table.
-# Also checks that a missing and a malformed input are refused with the file (and line) named.
-# Exit status 0 when everything holds.
+# them: every PNG exists, is a PNG and is larger than 10 kB; summary.md has the report table,
+# the target-corrections table and links every figure; robustness.csv has per-agent rows.
+# Also checks that a mission in the old form (aggregate rows only, no target_corrections.csv)
+# is still drawn, and that a missing and malformed inputs are refused with the file (and line)
+# named. Exit status 0 when everything holds.
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -30,8 +32,9 @@ mission="$work/mission"
 "$python" "$here/make_synthetic_mission.py" "$mission" --seed 7
 "$python" "$here/mission_figures.py" "$mission"
 
+figures="fig2_voronoi fig2_density_3d fig3_trajectories fig4_ugv_paths fig5_robustness"
 png_magic="89504e470d0a1a0a"
-for name in fig2_voronoi fig3_trajectories fig4_ugv_paths fig5_robustness; do
+for name in $figures; do
     file="$mission/$name.png"
     if [[ ! -f "$file" ]]; then
         fail "$name.png missing"
@@ -53,10 +56,44 @@ for formula in phi1 phi2 phi3 phi4; do
     grep -qE "^\| $formula \| " "$summary" && pass "summary.md has a row for $formula" \
         || fail "summary.md has no row for $formula"
 done
-for name in fig2_voronoi fig3_trajectories fig4_ugv_paths fig5_robustness; do
+for name in $figures; do
     grep -qF "]($name.png)" "$summary" && pass "summary.md embeds $name.png" \
         || fail "summary.md does not embed $name.png"
 done
+
+corrections="$(($(wc -l <"$mission/target_corrections.csv") - 1))"
+listed="$(grep -cE '^\| [0-9.]+ s \| UGV [0-9]+ \|' "$summary" || true)"
+if ((corrections > 0 && listed == corrections)); then
+    pass "summary.md lists all $corrections target corrections"
+else
+    fail "summary.md lists $listed target corrections, target_corrections.csv has $corrections"
+fi
+
+# Per-agent rows for every formula; phi3's are instantaneous (lower == upper).
+for formula in phi1 phi2 phi3 phi4; do
+    rows="$(awk -F, -v f="$formula" '$2 == f && $3 >= 0' "$mission/robustness.csv" | wc -l)"
+    ((rows > 0)) && pass "robustness.csv has $rows per-agent rows for $formula" \
+        || fail "robustness.csv has no per-agent rows for $formula"
+done
+unequal="$(awk -F, '$2 == "phi3" && $3 >= 0 && $4 != $5' "$mission/robustness.csv" | wc -l)"
+((unequal == 0)) && pass "phi3 per-agent rows have lower == upper" \
+    || fail "$unequal phi3 per-agent rows have lower != upper"
+
+old="$work/old"
+cp -r "$mission" "$old"
+rm "$old/target_corrections.csv" "$old"/*.png "$old/summary.md"
+awk -F, 'NR == 1 || $3 == -1' "$mission/robustness.csv" >"$old/robustness.csv"
+if message="$("$python" "$here/mission_figures.py" "$old" 2>&1)"; then
+    pass "old form (aggregate rows only, no target_corrections.csv) accepted"
+    for name in $figures; do
+        [[ -s "$old/$name.png" ]] || fail "old form: $name.png missing"
+    done
+    grep -qF "None (no \`target_corrections.csv\`" "$old/summary.md" \
+        && pass "old form: summary.md says there are no corrections" \
+        || fail "old form: summary.md does not say there are no corrections"
+else
+    fail "old form refused: $message"
+fi
 
 missing="$work/missing"
 cp -r "$mission" "$missing"
@@ -67,6 +104,11 @@ malformed="$work/malformed"
 cp -r "$mission" "$malformed"
 sed -i '5s/^\([^,]*\),[^,]*,/\1,seven,/' "$malformed/uav_trace.csv"
 expect_refusal "$malformed" "uav_trace.csv line 5"
+
+bad_correction="$work/bad_correction"
+cp -r "$mission" "$bad_correction"
+sed -i '3s/,[a-z_]*$/,teleported/' "$bad_correction/target_corrections.csv"
+expect_refusal "$bad_correction" "target_corrections.csv line 3: reason"
 
 if ((failures)); then
     echo "$failures check(s) failed"
