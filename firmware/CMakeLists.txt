@@ -29,6 +29,8 @@ add_library(fleet_firmware STATIC
     ${fleet_monitor_sources}
     nodes/uav_node.cpp
     nodes/ugv_node.cpp
+    guidance/advice_policy.cpp
+    guidance/target_check.cpp
     nodes/monitor_node.cpp
     planner/planner_params.cpp
     planner/composite_barrier.cpp

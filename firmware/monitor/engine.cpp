@@ -43,6 +43,7 @@ EngineStatus Engine::begin(const CompiledSpec& spec, const Population& pop, Cell
     pop_ = pop;
     mode_ = mode;
     for (auto& r : reports_) r = FormulaReport{};
+    for (auto& m : member_binder_) m = MemberBinder{};
     for (auto& c : formula_cells_) c = 0;
     if (spec.formula_count == 0 || !(spec.period_s > 0.0f)) return EngineStatus::BadSpec;
     if (!pop.valid()) return EngineStatus::BadPopulation;
@@ -71,6 +72,7 @@ EngineStatus Engine::begin(const CompiledSpec& spec, const Population& pop, Cell
         streams_[roots_[f]].ring_len = 1;
         allocate(streams_[roots_[f]]);
         formula_cells_[f] = arena_.used() - before;
+        find_member_binder(f);
     }
     cells_required_ = arena_.used();
     if (arena_.overflowed()) return EngineStatus::CellsTooFew;
@@ -497,6 +499,59 @@ Interval Engine::bound_count(const Stream& s, std::uint32_t inst) const {
     });
     const CountOp op = static_cast<CountOp>(n.op);
     return Interval{count_robustness(op, n.param, lo, count), count_robustness(op, n.param, hi, count)};
+}
+
+// ---------------------------------------------------------------- members
+
+void Engine::find_member_binder(std::uint8_t f) {
+    MemberBinder& m = member_binder_[f];
+    m = MemberBinder{};
+    std::uint16_t si = roots_[f];
+    while (streams_[si].kind == Kind::Eventually || streams_[si].kind == Kind::Always) si = streams_[si].child[0];
+    const Stream& s = streams_[si];
+    const Node& n = spec_->nodes[s.ast];
+    if (n.kind != NodeKind::Count || !n.domain.is_static() || s.depth != 0) return;
+    const CountOp op = static_cast<CountOp>(n.op);
+    const bool in_sample = s.kind == Kind::Sample;
+    if (in_sample && op != CountOp::Min && op != CountOp::Max) return;  // their scratch is reordered
+    m.node = s.ast;
+    m.stream = si;
+    m.in_sample = in_sample;
+    m.valid = true;
+}
+
+MemberReport Engine::members(std::uint8_t f, Interval* out, SlotIndex capacity) const {
+    MemberReport r;
+    if (!ready_ || f >= formula_count() || !member_binder_[f].valid || samples_ == 0) return r;
+    const MemberBinder& m = member_binder_[f];
+    const Stream& s = streams_[m.stream];
+    const SlotLayout& layout = layouts_[m.node];
+    r.count = layout.size();
+    const SlotIndex n = r.count < capacity ? r.count : capacity;
+    if (m.in_sample) {
+        // The instantaneous subtree wrote its members into the node's scratch at the last sample,
+        // if that sample lay in a window that reads it.
+        if (last_sample_ < s.first || last_sample_ > s.need) return r;
+        const Cell* values = scratch_[m.node];
+        for (SlotIndex i = 0; i < n; ++i) out[i] = Interval{values[i].f, values[i].f};
+        r.available = r.exact = true;
+        r.time = last_sample_;
+        return r;
+    }
+    const Stream& c = streams_[s.child[0]];
+    const bool final_time = s.next_out > 0 && s.next_out - 1 <= s.need;
+    const std::uint32_t t = final_time ? s.next_out - 1 : s.next_out;
+    // Exact while the child's ring still holds time t; bounds otherwise (value_or_bound).
+    r.exact = final_time && t < c.next_out && c.next_out - t <= c.ring_len;
+    for (SlotIndex i = 0; i < n; ++i) out[i] = value_or_bound(s.child[0], i, t);
+    r.available = true;
+    r.time = t;
+    return r;
+}
+
+LocRef Engine::member_location(std::uint8_t f, SlotIndex s) const {
+    if (f >= kMaxFormulas || !member_binder_[f].valid) return LocRef{};
+    return layouts_[member_binder_[f].node].at(s);
 }
 
 void Engine::publish(bool online) {

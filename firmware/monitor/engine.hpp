@@ -63,6 +63,14 @@ struct FormulaReport {
     std::uint32_t decided_at = 0;   ///< samples stepped when the verdict left Pending
 };
 
+/// The members of a formula's outermost binder (members()): what the values are for.
+struct MemberReport {
+    bool available = false;  ///< the formula has such a binder and the engine has a value or bounds for it
+    bool exact = false;      ///< values at `time` are final; otherwise bounds at the pending time
+    std::uint32_t time = 0;  ///< sample index the values belong to
+    SlotIndex count = 0;     ///< members (slots of the binder's layout)
+};
+
 /// Receives every final rho(phi, j), in order of j per formula. Plain function pointer: no
 /// std::function, no allocation.
 using OutputSink = void (*)(void* context, std::uint8_t formula, std::uint32_t time, float robustness);
@@ -90,6 +98,21 @@ public:
     const FormulaReport& report(std::uint8_t f) const { return reports_[f < kMaxFormulas ? f : 0]; }
     std::uint32_t samples() const { return samples_; }
     bool finished() const { return finished_; }
+
+    /// Per-member robustness of formula f's outermost binder (paper §2.2: the values C^op
+    /// aggregates): the first spatial operator reached from the root through F/G only, ranging
+    /// over a static domain (a type set). out[s] is member s's value of the binder's body (see
+    /// member_location()), lo == hi when exact. Two cases, both generic:
+    ///   - the binder lies in an instantaneous subtree (phi3 = G (forall b: ...)): the values of
+    ///     the latest sample in the windows that read it, exact (op min or max only: the others
+    ///     reorder their values);
+    ///   - the binder is a stream over temporal children (phi4 = forall b: F ...): exact when its
+    ///     time is final, else every member's bounds at the pending time (for F the best so far).
+    /// available = false otherwise (no such binder, dynamic domain, nothing evaluated yet).
+    /// O(members); no allocation. `capacity` entries of out are written at most.
+    MemberReport members(std::uint8_t f, Interval* out, SlotIndex capacity) const;
+    /// The location behind member slot s of formula f's outermost binder.
+    LocRef member_location(std::uint8_t f, SlotIndex s) const;
 
     /// Cells the last begin() needed (also when it failed with CellsTooFew).
     std::uint32_t cells_required() const { return cells_required_; }
@@ -148,6 +171,16 @@ private:
     Interval bound_until(const Stream& s, std::uint32_t inst) const;
     Interval bound_count(const Stream& s, std::uint32_t inst) const;
     void publish(bool online);
+    void find_member_binder(std::uint8_t f);
+
+    /// Outermost binder per formula (members()): its compiled node and the stream that evaluates it.
+    struct MemberBinder {
+        std::uint16_t node = 0;
+        std::uint16_t stream = 0;
+        bool in_sample = false;  ///< evaluated inside a Sample stream's instantaneous subtree
+        bool valid = false;
+    };
+    MemberBinder member_binder_[kMaxFormulas];
 
     const CompiledSpec* spec_ = nullptr;
     Population pop_{};

@@ -1,6 +1,7 @@
 #include "nodes/monitor_node.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace fleet::nodes {
 
@@ -9,13 +10,20 @@ using monitor::LocType;
 
 namespace {
 
-constexpr float kUnboundedM = 500.0f;  // the CAN field's ends stand for +-infinity
-constexpr float kFarAwayM = 1.0e4f;
+constexpr float kUnboundedM = 500.0f;     // MON_Robustness: the field's ends stand for +-infinity
+constexpr float kMemberLowM = -163.84f;   // MON_Members: the field's ends
+constexpr float kMemberHighM = 163.82f;
+constexpr float kAdviceRhoM = 300.0f;     // MON_Advice.Rho saturates here
+constexpr float kAdviceRateMps = 8.0f;
+constexpr std::uint32_t kRobustnessEvery = 2;  // ticks (the DBC's 200 ms)
+constexpr std::uint32_t kMembersEvery = 5;     // ticks (500 ms)
+constexpr std::uint32_t kTargetEvery = 10;     // ticks (MON_Target at most once per second per UGV)
 
-float to_field(float v) {
-    if (!(v == v)) return 0.0f;
-    return v < -kUnboundedM ? -kUnboundedM : (v > kUnboundedM ? kUnboundedM : v);
+float clamp(float v, float lo, float hi) {
+    if (!(v == v)) return 0.0f;  // never NaN on the bus
+    return v < lo ? lo : (v > hi ? hi : v);
 }
+float to_field(float v) { return clamp(v, -kUnboundedM, kUnboundedM); }
 
 std::uint8_t verdict_code(monitor::Verdict v, bool unknown) {
     if (unknown) return 3;
@@ -42,6 +50,16 @@ MonitorNode::MonitorNode(const MonitorNodeConfig& config, const monitor::Compile
     snapshot_.reset(population_);
     // Anchored: rho(phi, 0) only - the spec's robustness, with its bounds as the run goes.
     begin_status_ = engine_.begin(spec_, population_, cells_, cell_count_, monitor::EvalMode::Anchored);
+    // The advice formula by name; usable only if its outermost binder ranges over the UGVs.
+    for (std::uint8_t f = 0; begin_status_ == monitor::EngineStatus::Ok && f < spec_.formula_count; ++f) {
+        if (std::strncmp(spec_.formulas[f].name, config_.advice_formula, monitor::kNameLen) != 0) continue;
+        if (spec_.formulas[f].name[0] == '\0') continue;
+        advice_formula_ = f;
+    }
+    for (std::uint8_t o = 0; o < config_.obstacles; ++o) {
+        const MonitoredObstacle& g = config_.obstacle[o];
+        tracked_[o] = guidance::TrackedObstacle{g.x_m, g.y_m, g.radius_m, g.vel_x_mps, g.vel_y_mps};
+    }
 }
 
 void MonitorNode::on_frame(const hal::CanFrame& f) {
@@ -58,9 +76,11 @@ void MonitorNode::on_frame(const hal::CanFrame& f) {
         if (handoff_in_.offer(f, rejects_) != CodecStatus::Ok) return;
         const can::UavHandoff& h = handoff_in_.latest(i);
         if (h.ugv_index >= config_.ugvs) return;
-        has_target_[h.ugv_index] = true;
-        target_x_[h.ugv_index] = h.target_x_m;
-        target_y_[h.ugv_index] = h.target_y_m;
+        const std::uint8_t b = h.ugv_index;
+        has_target_[b] = true;
+        corrected_[b] = false;
+        original_x_[b] = target_x_[b] = h.target_x_m;
+        original_y_[b] = target_y_[b] = h.target_y_m;
     }
     // Everything else (setpoints, statuses, advice) is not part of the formulas.
 }
@@ -77,8 +97,12 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
     } else if (!finished_) {
         remember_states(sync.tick);
         phase_ = sync.phase;
-        if (counters_.samples > 0) publish(false);
-        if (config_.monitored && sync.phase == 1) advise(sync.tick);
+        if (sync.phase == 1) {
+            guide(sync.tick);
+            if (config_.correct_targets) check_targets(sync.tick);
+        }
+        if (counters_.samples > 0 && sync.tick % kRobustnessEvery == 0) publish(false);
+        if (counters_.samples > 0 && sync.tick % kMembersEvery == 0) publish_members();
     }
     step_stats_.record(start, cpu_clock_.now_ns(), start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
     can::MonStatus st;  // last frame of the tick (DESIGN §6)
@@ -171,45 +195,88 @@ void MonitorNode::publish(bool final_report) {
             v.decided_at_s = decided > 655.35f ? 655.35f : decided;
             v.verdict = verdict;
             send(v, verdict_tx_);
-        } else {
+        } else if (f < can::MonRobustness::kInstances) {
             can::MonRobustness m;
-            m.formula = f;
-            m.agent = 63;
             m.rob_lower_m = to_field(r.rho0_final ? r.rho0 : r.bounds.lo);
             m.rob_upper_m = to_field(r.rho0_final ? r.rho0 : r.bounds.hi);
             m.verdict = verdict;
-            send(m, robustness_tx_);
+            send(m, robustness_tx_[f], f);
         }
     }
 }
 
-void MonitorNode::advise(std::uint32_t tick) {
-    // Per-UGV instantaneous robustness of phi3's predicate: min over obstacles of
-    // |x^b - x^o| - r_o. Under the warning level: ask for a wider margin and a gentler
-    // barrier (Table 2's proactive adjustment); clear again at twice the level.
-    for (std::uint8_t b = 0; b < config_.ugvs; ++b) {
-        if (!ugv_in_.has(b)) continue;
-        float clearance = kFarAwayM;
-        const float t_s = static_cast<float>(tick) * tick_period_s_;
-        for (std::uint8_t k = 0; k < config_.obstacles; ++k) {
-            const MonitoredObstacle& g = config_.obstacle[k];
-            const float ox = g.x_m + g.vel_x_mps * t_s, oy = g.y_m + g.vel_y_mps * t_s;
-            const float d = std::sqrt((ugv_x_[b] - ox) * (ugv_x_[b] - ox) + (ugv_y_[b] - oy) * (ugv_y_[b] - oy)) -
-                            g.radius_m;
-            clearance = d < clearance ? d : clearance;
+void MonitorNode::guide(std::uint32_t tick) {
+    (void)tick;
+    if (!advice_formula_ok()) return;
+    const monitor::MemberReport mr = engine_.members(advice_formula_, member_values_, monitor::kMaxSlots);
+    if (!mr.available) return;  // before the formula's window: nothing to say yet
+    for (monitor::SlotIndex s = 0; s < mr.count && s < monitor::kMaxSlots; ++s) {
+        const monitor::LocRef who = engine_.member_location(advice_formula_, s);
+        if (who.type != LocType::Ugv || who.index >= config_.ugvs || who.index >= kUgvs) continue;
+        const std::uint8_t b = static_cast<std::uint8_t>(who.index);
+        // The value the engine has for this UGV (its lower bound when not final).
+        const float rho = member_values_[s].lo;
+        const guidance::Advice a = policy_[b].step(rho, config_.advice);
+        can::MonAdvice m;
+        m.rho_m = clamp(a.rho_m, -kAdviceRhoM, kAdviceRhoM);
+        m.rho_rate_mps = clamp(a.rate_mps, -kAdviceRateMps, kAdviceRateMps);
+        const bool advise = config_.monitored && a.level != guidance::AdviceLevel::Clear;
+        m.margin_add_m = config_.monitored ? clamp(a.margin_add_m, 0.0f, 2.55f) : 0.0f;
+        m.gamma_scale = config_.monitored ? clamp(a.gamma_scale, 0.0f, 1.0f) : 1.0f;
+        m.level = config_.monitored ? static_cast<std::uint8_t>(a.level) : 0u;
+        if (send(m, advice_tx_[b], b) && advise) ++counters_.advice_sent;
+    }
+}
+
+void MonitorNode::check_targets(std::uint32_t tick) {
+    // phi3's predicate with clearance at every target, along the obstacles' tracks to t_f.
+    const float t_s = static_cast<float>(tick) * tick_period_s_;
+    const float margin = config_.advice.base_margin_m + (config_.monitored ? config_.advice.margin_max_m : 0.0f);
+    for (std::uint8_t b = 0; b < config_.ugvs && b < kUgvs; ++b) {
+        if (!has_target_[b]) continue;
+        if (corrected_[b] && tick - target_sent_tick_[b] < kTargetEvery) continue;
+        const guidance::TargetCheck c = guidance::check_target(target_x_[b], target_y_[b], tracked_, config_.obstacles,
+                                                               t_s, config_.t_f_s, margin + config_.target_clearance_m,
+                                                               config_.reach_epsilon_m);
+        if (c.verdict == guidance::TargetVerdict::Safe) continue;
+        if (!c.corrected) {
+            ++counters_.targets_uncorrectable;
+            continue;
         }
-        std::uint8_t level = advice_level_[b];
-        if (clearance < config_.warning_level_m) level = 1;
-        else if (clearance > 2.0f * config_.warning_level_m) level = 0;
-        if (level == advice_level_[b]) continue;
-        advice_level_[b] = level;
-        can::MonAdvice a;
-        a.ugv_index = b;
-        a.level = level;
-        a.margin_add_m = level ? config_.advice_margin_m : 0.0f;
-        a.gamma_scale = level ? config_.advice_gamma_scale : 1.0f;
-        send(a, advice_tx_);
-        ++counters_.advice_sent;
+        can::MonTarget m;
+        m.target_x_m = c.x_m;
+        m.target_y_m = c.y_m;
+        m.reason = static_cast<std::uint8_t>(c.verdict);
+        if (!send(m, target_tx_[b], b)) continue;  // out of the CAN range: not sent, counted by tx_
+        target_x_[b] = c.x_m;
+        target_y_[b] = c.y_m;
+        corrected_[b] = true;
+        target_sent_tick_[b] = tick;
+        ++counters_.targets_corrected;
+    }
+}
+
+void MonitorNode::publish_members() {
+    // Up to three member values per formula, continuing where the last frame stopped.
+    for (std::uint8_t f = 0; f < engine_.formula_count() && f < can::MonMembers::kInstances; ++f) {
+        const monitor::MemberReport mr = engine_.members(f, member_values_, monitor::kMaxSlots);
+        if (!mr.available || mr.count == 0) continue;
+        monitor::SlotIndex first = member_cursor_[f] < mr.count ? member_cursor_[f] : 0;
+        if (first > 63) first = 0;  // the field's range: members beyond 63 are not published
+        can::MonMembers m;
+        m.first_member = first;
+        m.exact = mr.exact ? 1u : 0u;  // 2-bit field, 0..1
+        float v[3] = {0.0f, 0.0f, 0.0f};
+        std::uint8_t n = 0;
+        for (; n < 3 && first + n < mr.count && first + n < monitor::kMaxSlots; ++n) {
+            v[n] = clamp(member_values_[first + n].lo, kMemberLowM, kMemberHighM);
+        }
+        m.count = n;
+        m.value0_m = v[0];
+        m.value1_m = v[1];
+        m.value2_m = v[2];
+        member_cursor_[f] = static_cast<monitor::SlotIndex>(first + n < mr.count && first + n <= 63 ? first + n : 0);
+        send(m, members_tx_[f], f);
     }
 }
 

@@ -1,22 +1,27 @@
 #pragma once
-// Monitor node (paper §3.3, Algorithm 1; DESIGN §1): listens to the mission's frames,
-// builds one SaSTL sample per tick in fixed buffers, steps the online engine on it, and
-// publishes the robustness of every formula each tick, the final report at the end, and -
-// in monitored mode - advice to UGVs whose obstacle margin runs low (Table 2).
+// Monitor node (paper §3.3, Algorithm 1; §4.2 Table 2): listens to the mission's frames,
+// builds one SaSTL sample per tick in fixed buffers, steps the online engine on it, publishes
+// the robustness of every formula, and guides the UGVs from the engine's values.
 //
 // Sample k pairs the vehicle states of tick k (before SYNC(k)) with the UAV centroids the
 // UAVs computed from them (sent after SYNC(k)), so it is taken at SYNC(k+1): the monitor
 // runs one tick behind the fleet. Signals and obstacles are the mission's (configuration),
-// targets come from the handoffs.
+// targets come from the handoffs (or their corrections, below).
 //
 // Stale or missing data: a value is held for at most kHoldTicks ticks; beyond that the
 // sample is not trustworthy and every formula's verdict becomes "unknown" for the rest of
 // the run (robustness still published, marked unknown) - never a wrong number passed as good.
 //
-// Per tick it sends, for each formula, MON_Robustness (aggregate, agent 63) with the
-// engine's bounds [lower, upper] on the formula's robustness rho(phi, 0), then MON_Status
-// last (the time master waits for it, DESIGN §6). On the SYNC that ends the mission it
-// closes the trace and sends one MON_Verdict per formula.
+// Per tick, in this order:
+//   MON_Advice_i   planning phase, every UGV: its member value in the advice formula
+//                  (Engine::members(), phi3's body by default), the trend, and in monitored
+//                  mode the advice of guidance::AdvicePolicy (zero in baseline mode);
+//   MON_Target_i   `project`: a target that fails guidance::check_target gets a corrected
+//                  one (at most once per second per UGV); phi4 is judged against it;
+//   MON_Robustness_f  every 2nd tick, the engine's bounds [lower, upper] on rho(phi_f, 0);
+//   MON_Members_f  every 5th tick, up to three member values of formula f, in rotation;
+//   MON_Status     last (the time master waits for it, DESIGN §6).
+// On the SYNC that ends the mission it closes the trace and sends one MON_Verdict per formula.
 #include <cstdint>
 
 #include "core/codec_status.hpp"
@@ -29,6 +34,8 @@
 #include "monitor/compiled_spec.hpp"
 #include "monitor/engine.hpp"
 #include "monitor/snapshot.hpp"
+#include "guidance/advice_policy.hpp"
+#include "guidance/target_check.hpp"
 #include "nodes/frame_tx.hpp"
 
 namespace fleet::nodes {
@@ -51,17 +58,25 @@ struct MonitorNodeConfig {
     std::uint8_t obstacles = 0;
     MonitoredSignal signal[kMaxSignals];
     MonitoredObstacle obstacle[kMaxObstacles];
-    bool monitored = true;       ///< false: baseline, watch only
-    float warning_level_m = 0.5f;  ///< advise a UGV whose obstacle clearance (phi3, per UGV) is below this
-    float advice_margin_m = 0.5f;  ///< MarginAdd of the advice
-    float advice_gamma_scale = 0.5f;
+    bool monitored = true;       ///< false: baseline, watch only (MON_Advice carries no advice)
+    /// Formula whose outermost binder ranges over the UGVs: its member values drive the advice.
+    char advice_formula[monitor::kNameLen] = "phi3";
+    guidance::AdviceParams advice;
+    /// `project` (scenario target_in_obstacle): check and correct targets; otherwise none.
+    bool correct_targets = false;
+    float target_clearance_m = 0.05f;  ///< zone r_o + base margin (+ advice margin_max) + this
+    float reach_epsilon_m = 0.15f;     ///< corrected targets lie this much further out (phi4's epsilon)
+    float t_f_s = 200.0f;              ///< moving obstacles' tracks are checked up to here
 };
+
 
 struct MonitorNodeCounters {
     std::uint32_t samples = 0;
     std::uint32_t stale_values = 0;    ///< values held because no fresh frame came for the tick
     std::uint32_t unknown_since = 0;   ///< sample index from which verdicts are unknown (0: never)
-    std::uint32_t advice_sent = 0;
+    std::uint32_t advice_sent = 0;      ///< MON_Advice frames with a non-clear level
+    std::uint32_t targets_corrected = 0;
+    std::uint32_t targets_uncorrectable = 0;  ///< failing targets with no safe point found (left as they are)
     std::uint32_t engine_rejects = 0;  ///< samples the engine refused
 };
 
@@ -87,16 +102,23 @@ public:
     const core::StepStats& step_stats() const { return step_stats_; }
     const TxCounters& tx_counters() const { return tx_; }
     bool finished() const { return finished_; }
+    /// The advice formula was found in the spec and its outermost binder ranges over the UGVs.
+    bool advice_formula_ok() const { return advice_formula_ < engine_.formula_count(); }
+    std::uint8_t advice_formula() const { return advice_formula_; }
+    const guidance::Advice& advice(std::uint8_t ugv) const { return policy_[ugv < kUgvs ? ugv : 0].last(); }
+    bool target_corrected(std::uint8_t ugv) const { return ugv < kUgvs && corrected_[ugv]; }
 
 private:
     void on_sync(const can::SimSync& sync);
     void take_sample(std::uint32_t sample_tick);
     void remember_states(std::uint32_t tick);
     void publish(bool final_report);
-    void advise(std::uint32_t tick);
+    void guide(std::uint32_t tick);
+    void check_targets(std::uint32_t tick);
+    void publish_members();
     template <class Msg>
-    void send(Msg& msg, core::AliveCounterTx& counter) {
-        send_frame(port_, msg, 0, counter, tx_);
+    bool send(Msg& msg, core::AliveCounterTx& counter, std::uint8_t instance = 0) {
+        return send_frame(port_, msg, instance, counter, tx_);
     }
 
     MonitorNodeConfig config_;
@@ -125,9 +147,17 @@ private:
     bool has_states_ = false;
     std::uint32_t states_tick_ = 0;
 
-    bool has_target_[can::UgvState::kInstances] = {};
-    float target_x_[can::UgvState::kInstances] = {}, target_y_[can::UgvState::kInstances] = {};
-    std::uint8_t advice_level_[can::UgvState::kInstances] = {};
+    static constexpr std::uint8_t kUgvs = can::UgvState::kInstances;
+    bool has_target_[kUgvs] = {};
+    float target_x_[kUgvs] = {}, target_y_[kUgvs] = {};          ///< what phi4 is judged against
+    float original_x_[kUgvs] = {}, original_y_[kUgvs] = {};      ///< the handoff's x*
+    bool corrected_[kUgvs] = {};
+    std::uint32_t target_sent_tick_[kUgvs] = {};
+    guidance::AdvicePolicy policy_[kUgvs];
+    std::uint8_t advice_formula_ = 0xFF;
+    guidance::TrackedObstacle tracked_[MonitorNodeConfig::kMaxObstacles];
+    monitor::Interval member_values_[monitor::kMaxSlots];
+    monitor::SlotIndex member_cursor_[monitor::kMaxFormulas] = {};
 
     bool unknown_ = false;
     bool finished_ = false;
@@ -135,7 +165,9 @@ private:
     float tick_period_s_ = 0.1f;
     std::uint8_t phase_ = 0;
 
-    core::AliveCounterTx robustness_tx_, verdict_tx_, advice_tx_, status_tx_;
+    core::AliveCounterTx verdict_tx_, status_tx_;
+    core::AliveCounterTx robustness_tx_[can::MonRobustness::kInstances], members_tx_[can::MonMembers::kInstances];
+    core::AliveCounterTx advice_tx_[can::MonAdvice::kInstances], target_tx_[can::MonTarget::kInstances];
     core::StepStats step_stats_;
     MonitorNodeCounters counters_;
     TxCounters tx_;

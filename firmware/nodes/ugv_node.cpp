@@ -8,7 +8,8 @@ UgvNode::UgvNode(const UgvNodeConfig& config, hal::CanPort& port, const hal::Clo
     : config_(config), port_(port), cpu_clock_(cpu_clock), planner_(config.planner) {}
 
 void UgvNode::acceptance_filters(std::uint8_t ugv_index, hal::CanFilter* out) {
-    (void)ugv_index;  // handoffs name their UGV in the payload: every UAV's is heard
+    // Handoffs name their UGV in the payload: every UAV's is heard. Advice and targets have
+    // one ID per UGV: only this one's.
     constexpr std::uint32_t kFamily = 0x7E0u;
     constexpr std::uint32_t kExact = 0x7FFu;
     out[0] = {can::SimSync::kBaseId, kExact, false};
@@ -16,7 +17,8 @@ void UgvNode::acceptance_filters(std::uint8_t ugv_index, hal::CanFilter* out) {
     out[2] = {can::UavHandoff::kBaseId, kFamily, false};
     out[3] = {can::UavObstacleDet::kBaseId, kFamily, false};
     out[4] = {can::UavObstacleMotion::kBaseId, kFamily, false};
-    out[5] = {can::MonAdvice::kBaseId, kExact, false};
+    out[5] = {can::MonAdvice::kBaseId + ugv_index, kExact, false};
+    out[6] = {can::MonTarget::kBaseId + ugv_index, kExact, false};
 }
 
 void UgvNode::on_frame(const hal::CanFrame& f) {
@@ -46,20 +48,61 @@ void UgvNode::on_frame(const hal::CanFrame& f) {
         const can::UavObstacleMotion& m = motion_in_.latest(i);
         obstacles_.set_velocity(m.obstacle_index, m.vel_x_mps, m.vel_y_mps);
     } else if (advice_in_.owns(f)) {
+        if (f.id != can::MonAdvice::kBaseId + self) {
+            ++counters_.frames_for_others;
+            return;
+        }
         if (advice_in_.offer(f, rejects_) != CodecStatus::Ok) return;
-        const can::MonAdvice& a = advice_in_.latest(0);
-        if (a.ugv_index != self) return;
+        const can::MonAdvice& a = advice_in_.latest(self);
         const bool clear = a.level == 0;
         margin_add_m_ = clear ? 0.0f : a.margin_add_m;
         gamma_scale_ = clear || a.gamma_scale <= 0.0f ? 1.0f : a.gamma_scale;
+        advice_age_ = 0;
+    } else if (target_in_.owns(f)) {
+        if (f.id != can::MonTarget::kBaseId + self) {
+            ++counters_.frames_for_others;
+            return;
+        }
+        if (target_in_.offer(f, rejects_) == CodecStatus::Ok) on_target(target_in_.latest(self));
     } else {
         rejects_.accept(CodecStatus::WrongId, f.id);
     }
 }
 
+bool UgvNode::clear_of_obstacles(float x_m, float y_m) const {
+    // The planner's base margin: a target inside it could only be reached through the barrier.
+    const float margin = planner::slack_intrusion_m(config_.planner, 1.0f) + config_.planner.margin_m;
+    for (std::uint8_t k = 0; k < obstacles_.count(); ++k) {
+        const Obstacle& o = obstacles_[k];
+        float ox = 0.0f, oy = 0.0f;
+        ObstacleBook::position_at(o, tick_, tick_period_s_, ox, oy);
+        const float dx = x_m - ox, dy = y_m - oy;
+        if (!(dx * dx + dy * dy >= (o.radius_m + margin) * (o.radius_m + margin))) return false;
+    }
+    return true;
+}
+
+void UgvNode::on_target(const can::MonTarget& t) {
+    // Only a correction of a target this UGV has, and never one inside a known obstacle's margin.
+    if (!has_target_ || !clear_of_obstacles(t.target_x_m, t.target_y_m)) {
+        ++counters_.targets_refused;
+        return;
+    }
+    target_x_m_ = t.target_x_m;
+    target_y_m_ = t.target_y_m;
+    ++counters_.targets_adopted;
+}
+
 void UgvNode::on_sync(const can::SimSync& sync) {
     const hal::TimeNs start = cpu_clock_.now_ns();
     tick_ = sync.tick;
+    // Advice is a cyclic frame: without a fresh one the UGV falls back to its own barrier.
+    if (advice_age_ < 255) ++advice_age_;
+    if (advice_age_ > kAdviceHoldTicks && (margin_add_m_ != 0.0f || gamma_scale_ != 1.0f)) {
+        margin_add_m_ = 0.0f;
+        gamma_scale_ = 1.0f;
+        ++counters_.advice_expired;
+    }
     tick_period_s_ = static_cast<float>(sync.tick_period_ms) * 1e-3f;
     if (sync.phase >= 1) planning_ = true;
     if (sync.phase == 1) {

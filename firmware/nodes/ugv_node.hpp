@@ -5,7 +5,9 @@
 // (its own, and its peers' for the inter-UGV rows), the handoff of the UAV whose
 // UAV_Handoff names this UGV (its target x*), the obstacle list (UAV_ObstacleDet +
 // UAV_ObstacleMotion, taken from the planning phase on: the handoff at t_c, paper §3.1),
-// and MON_Advice for this UGV.
+// MON_Advice_i (the monitor's advice: extra margin, gain scale; held for kAdviceHoldTicks, then
+// dropped) and MON_Target_i (a corrected target, adopted only if it keeps clear of every known
+// obstacle's margin) for this UGV.
 // On each SYNC: coverage phase - stay at the base (zero command); planning phase - one
 // planner step; then UGV_Setpoint and UGV_Status (slack, QP outcome, flags, step time).
 // Obstacles move with their last known velocity from the tick they were reported at.
@@ -35,11 +37,16 @@ struct UgvNodeCounters {
     std::uint32_t missing_own_state = 0;
     std::uint32_t obstacles_rejected = 0;  ///< book full
     std::uint32_t qp_fallbacks = 0;        ///< steps that braked because the QP failed
+    std::uint32_t advice_expired = 0;      ///< advice dropped: no fresh MON_Advice for kAdviceHoldTicks
+    std::uint32_t targets_adopted = 0;     ///< corrected targets taken from MON_Target
+    std::uint32_t targets_refused = 0;     ///< MON_Target inside an obstacle's margin or before the handoff
+    std::uint32_t frames_for_others = 0;   ///< advice/target frames for another UGV (no filter in front)
 };
 
 class UgvNode {
 public:
-    static constexpr std::size_t kFilterCount = 6;
+    static constexpr std::size_t kFilterCount = 7;
+    static constexpr std::uint8_t kAdviceHoldTicks = 5;
 
     UgvNode(const UgvNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock);
 
@@ -58,10 +65,14 @@ public:
     bool has_target() const { return has_target_; }
     float target_x_m() const { return target_x_m_; }
     float target_y_m() const { return target_y_m_; }
+    float margin_add_m() const { return margin_add_m_; }
+    float gamma_scale() const { return gamma_scale_; }
 
 private:
     void on_sync(const can::SimSync& sync);
     void plan(const can::SimSync& sync);
+    void on_target(const can::MonTarget& t);
+    bool clear_of_obstacles(float x_m, float y_m) const;
     template <class Msg>
     void send(Msg& msg, core::AliveCounterTx& counter) {
         send_frame(port_, msg, config_.ugv_index, counter, tx_);
@@ -79,6 +90,7 @@ private:
     core::Inbox<can::UavObstacleDet> obstacle_in_;
     core::Inbox<can::UavObstacleMotion> motion_in_;
     core::Inbox<can::MonAdvice> advice_in_;
+    core::Inbox<can::MonTarget> target_in_;
     core::RejectCounters rejects_;
 
     core::AliveCounterTx setpoint_tx_, status_tx_;
@@ -93,6 +105,7 @@ private:
     float target_y_m_ = 0.0f;
     float margin_add_m_ = 0.0f;
     float gamma_scale_ = 1.0f;
+    std::uint8_t advice_age_ = 0;  ///< ticks since the last accepted advice
     std::uint32_t tick_ = 0;
     float tick_period_s_ = 0.1f;
     planner::ObstacleState obstacle_now_[ObstacleBook::kCapacity];

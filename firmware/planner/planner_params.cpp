@@ -13,4 +13,9 @@ bool params_valid(const PlannerParams& p) {
            positive_finite(p.min_separation_m) && positive_finite(p.inter_ugv_gamma);
 }
 
+float slack_intrusion_m(const PlannerParams& p, float gamma_scale) {
+    const float g = p.gamma * (gamma_scale > 0.0f && gamma_scale <= 1.0f ? gamma_scale : 1.0f);
+    return p.max_speed_mps / (g * p.slack_penalty);
+}
+
 }  // namespace fleet::planner

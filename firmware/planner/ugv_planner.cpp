@@ -58,9 +58,13 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
     if (!target_ok) out.flags |= kFlagNoTarget;
     const bool advised = in.margin_add_m > 0.0f || in.gamma_scale < 1.0f;
     if (advised) out.flags |= kFlagAdvised;
-    const float margin = params_.margin_m + (std::isfinite(in.margin_add_m) && in.margin_add_m > 0.0f ? in.margin_add_m : 0.0f);
     const float gamma_scale = (std::isfinite(in.gamma_scale) && in.gamma_scale > 0.0f && in.gamma_scale < 1.0f)
                                   ? in.gamma_scale : 1.0f;
+    // b_l of (17) keeps the slack's intrusion bound (baseline); the monitor's advice adds to it.
+    // The bound is the unadvised gain's: a gain change must not step the margin (the advice's
+    // own margin, ramped, covers the larger intrusion of a smaller gain).
+    const float margin = slack_intrusion_m(params_, 1.0f) + params_.margin_m +
+                         (std::isfinite(in.margin_add_m) && in.margin_add_m > 0.0f ? in.margin_add_m : 0.0f);
 
     // Obstacles: drop invalid ones (counted), keep at most kMaxObstacles.
     std::uint8_t n_obs = 0;
@@ -78,6 +82,10 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
         float m = margin;
         if (target_ok) {
             const float clearance = length(in.target_x_m - o.x_m, in.target_y_m - o.y_m) - o.radius_m;
+            if (params_.reach_target_in_obstacle && clearance <= margin) {
+                out.flags |= kFlagTargetInObstacle;  // `reach`: this obstacle gets no barrier
+                continue;
+            }
             if (clearance <= 0.0f) {
                 out.flags |= kFlagTargetInObstacle;
             } else if (clearance - 0.5f * params_.epsilon_m < m) {
@@ -117,6 +125,17 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
             const float tx = -out.barrier.grad_y / g, ty = out.barrier.grad_x / g;  // grad rotated +90 degrees
             ux_nom += 0.5f * u_norm * tx;
             uy_nom += 0.5f * u_norm * ty;
+        } else if (advised && cos_a < 0.0f && g > 0.0f) {
+            // Advised (the monitor saw this UGV's phi3 robustness run low): steer along the
+            // barrier's level set instead of into it, at the same speed - the proactive
+            // trajectory adjustment of Table 2, which leaves the CBF row nothing to relax.
+            const float inward = (ux_nom * out.barrier.grad_x + uy_nom * out.barrier.grad_y) / (g * g);
+            float vx = ux_nom - inward * out.barrier.grad_x, vy = uy_nom - inward * out.barrier.grad_y;
+            const float v = std::sqrt(vx * vx + vy * vy);
+            if (v > 0.0f) {
+                ux_nom = vx * (u_norm / v);
+                uy_nom = vy * (u_norm / v);
+            }
         }
     }
     out.nominal_x_mps = ux_nom;

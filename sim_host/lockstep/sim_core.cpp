@@ -40,7 +40,9 @@ SimCore::SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* trac
       ugv_missed_(static_cast<std::size_t>(scenario.ugvs), 0),
       ugv_has_target_(static_cast<std::size_t>(scenario.ugvs), false),
       ugv_target_x_(static_cast<std::size_t>(scenario.ugvs), 0.0),
-      ugv_target_y_(static_cast<std::size_t>(scenario.ugvs), 0.0) {}
+      ugv_target_y_(static_cast<std::size_t>(scenario.ugvs), 0.0),
+      ugv_handoff_x_(static_cast<std::size_t>(scenario.ugvs), 0.0),
+      ugv_handoff_y_(static_cast<std::size_t>(scenario.ugvs), 0.0) {}
 
 std::uint8_t SimCore::phase(int tick) const {
     if (tick < scenario_.ticks_to_tc()) return 0;
@@ -65,17 +67,19 @@ void SimCore::send_inputs(int tick) {
     current_tick_ = tick;
     now_ns_ = static_cast<hal::TimeNs>(tick) * static_cast<hal::TimeNs>(scenario_.tick_period_ms) * hal::kNsPerMs;
     const auto echo = static_cast<std::uint8_t>(tick & 0xFF);
+    if (phase(tick) == 1) world_.sample_true_clearance();  // the state this tick's frames report
+    // The nodes see the sensors' reports; the traces keep the true positions.
     for (int i = 0; i < scenario_.uavs; ++i) {
         can::UavState s;
-        s.pos_x_m = static_cast<float>(world_.uavs()[static_cast<std::size_t>(i)].x_m);
-        s.pos_y_m = static_cast<float>(world_.uavs()[static_cast<std::size_t>(i)].y_m);
+        s.pos_x_m = static_cast<float>(world_.reported_uavs()[static_cast<std::size_t>(i)].x_m);
+        s.pos_y_m = static_cast<float>(world_.reported_uavs()[static_cast<std::size_t>(i)].y_m);
         s.tick_echo = echo;
         send(s, static_cast<std::uint8_t>(i), uav_state_tx_[static_cast<std::size_t>(i)]);
     }
     for (int i = 0; i < scenario_.ugvs; ++i) {
         can::UgvState s;
-        s.pos_x_m = static_cast<float>(world_.ugvs()[static_cast<std::size_t>(i)].x_m);
-        s.pos_y_m = static_cast<float>(world_.ugvs()[static_cast<std::size_t>(i)].y_m);
+        s.pos_x_m = static_cast<float>(world_.reported_ugvs()[static_cast<std::size_t>(i)].x_m);
+        s.pos_y_m = static_cast<float>(world_.reported_ugvs()[static_cast<std::size_t>(i)].y_m);
         s.tick_echo = echo;
         send(s, static_cast<std::uint8_t>(i), ugv_state_tx_[static_cast<std::size_t>(i)]);
     }
@@ -97,8 +101,8 @@ void SimCore::send_inputs(int tick) {
             const ObstacleSpec& o = world_.obstacles()[static_cast<std::size_t>(s.index)];
             can::SimObstacleSense m;
             m.obstacle_index = static_cast<std::uint8_t>(s.index);
-            m.pos_x_m = static_cast<float>(o.x_m);
-            m.pos_y_m = static_cast<float>(o.y_m);
+            m.pos_x_m = static_cast<float>(s.x_m);  // with the detection noise
+            m.pos_y_m = static_cast<float>(s.y_m);
             m.radius_m = static_cast<float>(o.radius_m);
             send(m, u, obstacle_tx_[us]);
             can::SimObstacleMotion mo;
@@ -145,12 +149,13 @@ void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
         const can::UavHandoff& h = handoff_in_.latest(i);
         if (h.ugv_index < scenario_.ugvs) {
             ugv_has_target_[h.ugv_index] = true;
-            ugv_target_x_[h.ugv_index] = h.target_x_m;
-            ugv_target_y_[h.ugv_index] = h.target_y_m;
+            ugv_handoff_x_[h.ugv_index] = ugv_target_x_[h.ugv_index] = h.target_x_m;
+            ugv_handoff_y_[h.ugv_index] = ugv_target_y_[h.ugv_index] = h.target_y_m;
         }
     } else if (ugv_status_in_.owns(f)) {
         ugv_status_in_.offer(f, rejects_);
-    } else if (robustness_in_.owns(f) || verdict_in_.owns(f)) {
+    } else if (robustness_in_.owns(f) || verdict_in_.owns(f) || members_in_.owns(f) || advice_in_.owns(f) ||
+               target_in_.owns(f)) {
         record_monitor_frame(f);
     } else if (monitor_status_in_.owns(f)) {
         if (monitor_status_in_.offer(f, rejects_) == CodecStatus::Ok) monitor_answered_ = current_tick_;
@@ -159,15 +164,45 @@ void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
 }
 
 void SimCore::record_monitor_frame(const hal::CanFrame& f) {
-    const auto name = [this](std::uint8_t k) {
+    const auto name = [this](std::uint32_t k) {
         return k < formula_names_.size() ? formula_names_[k].c_str() : "formula";
     };
+    // The monitor runs one tick behind: after SYNC(k) it reports sample k - 1.
+    const double sample_t = time_s(current_tick_ - 1);
     if (robustness_in_.owns(f)) {
+        const std::uint32_t k = f.id - can::MonRobustness::kBaseId;
         if (robustness_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
-        const can::MonRobustness& m = robustness_in_.latest(0);
-        // The monitor runs one tick behind: after SYNC(k) it reports sample k - 1.
-        traces_->robustness(time_s(current_tick_ - 1), name(m.formula), m.agent == 63 ? -1 : m.agent,
-                            unbounded(m.rob_lower_m), unbounded(m.rob_upper_m), verdict_name(m.verdict));
+        const can::MonRobustness& m = robustness_in_.latest(static_cast<std::uint8_t>(k));
+        traces_->robustness(sample_t, name(k), -1, unbounded(m.rob_lower_m), unbounded(m.rob_upper_m),
+                            verdict_name(m.verdict));
+    } else if (members_in_.owns(f)) {
+        const std::uint32_t k = f.id - can::MonMembers::kBaseId;
+        if (members_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
+        // The advice formula's members come every tick in MON_Advice: not twice.
+        if (name(k) == scenario_.advice.formula) return;
+        const can::MonMembers& m = members_in_.latest(static_cast<std::uint8_t>(k));
+        const float values[3] = {m.value0_m, m.value1_m, m.value2_m};
+        for (std::uint8_t j = 0; j < m.count && j < 3; ++j) {
+            const double lo = values[j] <= -163.83f ? -INFINITY : values[j];
+            traces_->robustness(sample_t, name(k), m.first_member + j, lo, m.exact ? lo : INFINITY, "open");
+        }
+    } else if (advice_in_.owns(f)) {
+        const std::uint32_t b = f.id - can::MonAdvice::kBaseId;
+        if (advice_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
+        const can::MonAdvice& m = advice_in_.latest(static_cast<std::uint8_t>(b));
+        traces_->robustness(sample_t, scenario_.advice.formula.c_str(), static_cast<int>(b), m.rho_m, m.rho_m, "open");
+    } else if (target_in_.owns(f)) {
+        const std::uint32_t b = f.id - can::MonTarget::kBaseId;
+        if (target_in_.offer(f, rejects_) != CodecStatus::Ok || b >= ugv_target_x_.size()) return;
+        const can::MonTarget& m = target_in_.latest(static_cast<std::uint8_t>(b));
+        ++counters_.target_corrections;
+        static const char* const kReason[] = {"none", "inside_obstacle", "inside_margin", "moving_track"};
+        if (traces_ != nullptr) {
+            traces_->correction(time_s(current_tick_), static_cast<int>(b), ugv_handoff_x_[b], ugv_handoff_y_[b],
+                                m.target_x_m, m.target_y_m, kReason[m.reason & 3u]);
+        }
+        ugv_target_x_[b] = m.target_x_m;
+        ugv_target_y_[b] = m.target_y_m;
     } else {
         if (verdict_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
         const can::MonVerdict& m = verdict_in_.latest(0);

@@ -33,6 +33,7 @@ struct SimCounters {
     std::uint32_t nodes_lost_total = 0;  ///< declarations of loss so far
     double slack_sum = 0;                ///< UGV QP slack delta over planning steps (Table 2)
     std::uint64_t slack_samples = 0;
+    std::uint32_t target_corrections = 0;  ///< MON_Target frames heard
 };
 
 class SimCore {
@@ -63,6 +64,8 @@ public:
     void finish_tick(int tick);
 
     const World& world() const { return world_; }
+    /// Ground-truth phi3 over the planning ticks sent so far (+inf before t_c).
+    double true_min_clearance_m() const { return world_.min_true_clearance_m(); }
     const SimCounters& counters() const { return counters_; }
     const core::RejectCounters& rejects() const { return rejects_; }
     bool uav_lost(int i) const { return uav_missed_[static_cast<std::size_t>(i)] >= kDeadAfterMisses; }
@@ -90,6 +93,9 @@ private:
     core::Inbox<can::UavHandoff> handoff_in_;
     core::Inbox<can::UgvStatus> ugv_status_in_;
     core::Inbox<can::MonRobustness> robustness_in_;
+    core::Inbox<can::MonMembers> members_in_;
+    core::Inbox<can::MonAdvice> advice_in_;
+    core::Inbox<can::MonTarget> target_in_;
     core::Inbox<can::MonVerdict> verdict_in_;
     core::Inbox<can::MonStatus> monitor_status_in_;
     core::RejectCounters rejects_;
@@ -97,7 +103,8 @@ private:
     std::vector<int> uav_answered_, ugv_answered_;  ///< tick of the last setpoint heard, -1 none
     std::vector<int> uav_missed_, ugv_missed_;      ///< consecutive ticks without a setpoint
     std::vector<bool> ugv_has_target_;
-    std::vector<double> ugv_target_x_, ugv_target_y_;
+    std::vector<double> ugv_target_x_, ugv_target_y_;    ///< what the UGV drives to (handoff or correction)
+    std::vector<double> ugv_handoff_x_, ugv_handoff_y_;  ///< the handoff's original x*
     std::vector<Sighting> sightings_;
     std::vector<std::string> formula_names_;
     bool monitor_present_ = false;

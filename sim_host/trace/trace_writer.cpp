@@ -19,16 +19,18 @@ bool TraceWriter::open(const std::string& dir, std::string& error) {
     ugv_ = open_output(dir, "ugv_trace.csv", error);
     robustness_ = open_output(dir, "robustness.csv", error);
     report_ = open_output(dir, "report.csv", error);
-    if (!uav_ || !ugv_ || !robustness_ || !report_) return false;
+    corrections_ = open_output(dir, "target_corrections.csv", error);
+    if (!uav_ || !ugv_ || !robustness_ || !report_ || !corrections_) return false;
     std::fprintf(uav_, "t_s,uav,x_m,y_m,centroid_x_m,centroid_y_m,mass_log10\n");
     std::fprintf(ugv_, "t_s,ugv,x_m,y_m,target_x_m,target_y_m,slack,qp_status,flags\n");
     std::fprintf(robustness_, "t_s,formula,agent,lower,upper,verdict\n");
     std::fprintf(report_, "formula,robustness,verdict,agent,decided_at_s\n");
+    std::fprintf(corrections_, "t_s,ugv,original_x_m,original_y_m,corrected_x_m,corrected_y_m,reason\n");
     return true;
 }
 
 TraceWriter::~TraceWriter() {
-    for (std::FILE* f : {uav_, ugv_, robustness_, report_}) {
+    for (std::FILE* f : {uav_, ugv_, robustness_, report_, corrections_}) {
         if (f != nullptr) std::fclose(f);
     }
 }
@@ -53,13 +55,19 @@ void TraceWriter::robustness(double t_s, const char* formula, int agent, double 
     std::fprintf(robustness_, "%.1f,%s,%d,%.6g,%.6g,%s\n", t_s, formula, agent, lower, upper, verdict);
 }
 
+void TraceWriter::correction(double t_s, int ugv, double original_x, double original_y, double corrected_x,
+                             double corrected_y, const char* reason) {
+    std::fprintf(corrections_, "%.1f,%d,%.3f,%.3f,%.3f,%.3f,%s\n", t_s, ugv, original_x, original_y, corrected_x,
+                 corrected_y, reason);
+}
+
 void TraceWriter::report(const char* formula, double robustness, const char* verdict, int agent,
                          double decided_at_s) {
     std::fprintf(report_, "%s,%.6g,%s,%d,%.2f\n", formula, robustness, verdict, agent, decided_at_s);
 }
 
 void TraceWriter::flush() {
-    for (std::FILE* f : {uav_, ugv_, robustness_, report_}) {
+    for (std::FILE* f : {uav_, ugv_, robustness_, report_, corrections_}) {
         if (f != nullptr) std::fflush(f);
     }
 }

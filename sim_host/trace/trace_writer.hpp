@@ -14,7 +14,7 @@ std::FILE* open_output(const std::string& dir, const char* name, std::string& er
 
 class TraceWriter {
 public:
-    /// Creates uav_trace.csv, ugv_trace.csv, robustness.csv and report.csv in dir.
+    /// Creates uav_trace.csv, ugv_trace.csv, robustness.csv, report.csv and target_corrections.csv in dir.
     bool open(const std::string& dir, std::string& error);
     ~TraceWriter();
 
@@ -23,6 +23,9 @@ public:
              int flags);
     void robustness(double t_s, const char* formula, int agent, double lower, double upper, const char* verdict);
     void report(const char* formula, double robustness, const char* verdict, int agent, double decided_at_s);
+    /// A target the monitor corrected (MON_Target), beside the handoff's original.
+    void correction(double t_s, int ugv, double original_x, double original_y, double corrected_x, double corrected_y,
+                    const char* reason);
     void flush();
 
 private:
@@ -30,6 +33,7 @@ private:
     std::FILE* ugv_ = nullptr;
     std::FILE* robustness_ = nullptr;
     std::FILE* report_ = nullptr;
+    std::FILE* corrections_ = nullptr;
 };
 
 /// candump -L writer for in-process runs (over vcan, candump itself records).

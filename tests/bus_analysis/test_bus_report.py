@@ -159,7 +159,11 @@ class FleetDbc(unittest.TestCase):
 
     def test_every_message_listed_once(self):
         names = re.findall(rb"^BO_ \d+ (\w+):", FLEET_DBC.read_bytes(), re.M)
-        expected = sorted(n.decode() for n in names)
+        # Every message of the DBC, but the per-formula IDs beyond the default spec's 8 formulas.
+        off_bus = set(self.run_.report["not_on_bus"])
+        self.assertEqual(sorted(off_bus), sorted(f"MON_{fam}_{k:02d}" for fam in ("Robustness", "Members")
+                                                 for k in range(8, 12)))
+        expected = sorted(n.decode() for n in names if n.decode() not in off_bus)
         for b in self.run_.report["bitrates"]:
             listed = [r["name"] for r in b["messages"]]
             self.assertEqual(sorted(listed), expected)
@@ -181,29 +185,34 @@ class FleetDbc(unittest.TestCase):
                      "--bitrate", "1000000"])
         self.assertEqual(r.rc, 0, r.stderr)
         names = [m["name"] for m in r.bitrate(1_000_000)["messages"]]
-        # 11 per-UAV and 3 per-UGV families for 6 + 6 vehicles, plus 6 single frames.
-        self.assertEqual(len(names), 11 * 6 + 3 * 6 + 6)
+        # 11 per-UAV and 5 per-UGV families for 6 + 6 vehicles, 2 per-formula families for the
+        # 8 formulas of specs/phi.sastl, plus 4 single frames.
+        self.assertEqual(len(names), 11 * 6 + 5 * 6 + 2 * 8 + 4)
         self.assertIn("UAV_Setpoint_05", names)
         self.assertNotIn("UAV_Setpoint_06", names)
         self.assertIn("UAV_Setpoint_06", r.report["not_on_bus"])
 
     def test_defaults_match_the_default_scenario(self):
         scenario = json.loads((REPO / "sim_host/scenarios/paper_default.json").read_text())
-        self.assertEqual(fleet_population.DEFAULT_POPULATION, {"uavs": scenario["uavs"], "ugvs": scenario["ugvs"]})
-        self.assertEqual(self.run_.report["settings"]["population"], {"uavs": 20, "ugvs": 20})
+        formulas = len(re.findall(r"^formula ", (REPO / "specs/phi.sastl").read_text(), re.M))
+        expected = {"uavs": scenario["uavs"], "ugvs": scenario["ugvs"], "formulas": formulas}
+        self.assertEqual(fleet_population.DEFAULT_POPULATION, expected)
+        self.assertEqual(self.run_.report["settings"]["population"], expected)
 
     def test_population_table_matches_the_plan(self):
         # Ask the plan itself: with distinct fleet sizes, each family's instance count tells its population.
         spec = importlib.util.spec_from_file_location("fleet_frames_probe", REPO / "tools/dbc/fleet_frames.py")
         plan = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(plan)
-        plan.FLEET_UAVS, plan.FLEET_UGVS = 7, 9
+        plan.FLEET_UAVS, plan.FLEET_UGVS, plan.MAX_FORMULAS = 7, 9, 11
         derived = {}
         for fam in plan.families():
             if fam.instances == 7:
                 derived[fam.name] = "uavs"
             elif fam.instances == 9:
                 derived[fam.name] = "ugvs"
+            elif fam.instances == 11:
+                derived[fam.name] = "formulas"
             else:
                 self.assertEqual(fam.instances, 1, fam.name)
         self.assertEqual(fleet_population.POPULATION_OF_FAMILY, derived)

@@ -30,7 +30,7 @@ struct Harness {
     hal::loopback::LoopbackPort node_port{bus};
     hal::lnx::PosixClock cpu;
     nodes::UgvNode* node = nullptr;
-    core::AliveCounterTx sync_tx, state_tx, handoff_tx, obstacle_tx, motion_tx, advice_tx;
+    core::AliveCounterTx sync_tx, state_tx, handoff_tx, obstacle_tx, motion_tx, advice_tx, target_tx;
     float x = 80.0f, y = 0.0f;  // the base
     std::uint32_t tick = 0;
 
@@ -150,24 +150,138 @@ TEST(UgvNode, TakesItsHandoffAndReachesTheTargetAroundTheObstacle) {
     LONGS_EQUAL(0, h.node->rejects().total());
 }
 
-TEST(UgvNode, AdviceRaisesTheMarginAndIsReported) {
+can::MonAdvice advice_of(float margin_m, float gamma_scale, std::uint8_t level) {
+    can::MonAdvice a;
+    a.rho_m = 1.0f;
+    a.margin_add_m = margin_m;
+    a.gamma_scale = gamma_scale;
+    a.level = level;
+    return a;
+}
+
+/// A frame of `m` with its CRC recomputed after the caller changed payload bits.
+template <class Msg>
+hal::CanFrame reencoded(Msg m, std::uint8_t instance, std::uint8_t byte, std::uint8_t or_mask) {
+    hal::CanFrame f;
+    CHECK(CodecStatus::Ok == can::encode(m, instance, f));
+    f.data[byte] |= or_mask;
+    f.data[0] = core::e2e_crc(f.id, f.data, f.dlc);
+    return f;
+}
+
+TEST(UgvNode, AdviceRaisesTheMarginWhileItIsFresh) {
     Harness h;
     h.tick_once(1);
     h.handoff(40.0f, 30.0f);
-    can::MonAdvice a;
-    a.ugv_index = kSelf;
-    a.margin_add_m = 1.0f;
-    a.gamma_scale = 0.5f;
-    a.level = 1;
-    h.send(a, 0, h.advice_tx);
     double min_clear = 1e9;
     Harness::Sent s;
     for (int k = 0; k < 400; ++k) {
+        can::MonAdvice a = advice_of(1.0f, 0.5f, 2);
+        h.send(a, kSelf, h.advice_tx);  // cyclic, every tick
         s = h.tick_once(1);
         min_clear = std::fmin(min_clear, std::hypot(h.x - 65.0, h.y - 15.0) - 5.0);
     }
     CHECK(s.status.flags & 4u);  // advised
-    CHECK(min_clear >= 1.0);     // the raised margin held (base margin 0.3 + 1.0, less slack)
+    DOUBLES_EQUAL(1.0, h.node->margin_add_m(), 0.01);
+    CHECK(min_clear >= 0.95);    // base margin (2 cm) + 1.0 m held, less one tick of discretisation
+    LONGS_EQUAL(0, h.node->counters().advice_expired);
+}
+
+TEST(UgvNode, AdviceWithoutFreshFramesExpires) {
+    Harness h;
+    h.tick_once(1);
+    h.handoff(40.0f, 30.0f);
+    can::MonAdvice a = advice_of(0.5f, 0.5f, 1);
+    h.send(a, kSelf, h.advice_tx);
+    h.tick_once(1);
+    DOUBLES_EQUAL(0.5, h.node->margin_add_m(), 0.01);
+    for (int k = 0; k < nodes::UgvNode::kAdviceHoldTicks + 1; ++k) h.tick_once(1);
+    DOUBLES_EQUAL(0.0, h.node->margin_add_m(), 0.0);
+    DOUBLES_EQUAL(1.0, h.node->gamma_scale(), 0.0);
+    LONGS_EQUAL(1, h.node->counters().advice_expired);
+}
+
+TEST(UgvNode, AdviceAndTargetsForAnotherUgvAreIgnored) {
+    Harness h;
+    h.tick_once(1);
+    h.handoff(40.0f, 30.0f);
+    // Through the acceptance filters: never delivered.
+    can::MonAdvice a = advice_of(1.0f, 0.5f, 1);
+    h.send(a, kSelf + 1, h.advice_tx);
+    h.tick_once(1);
+    DOUBLES_EQUAL(0.0, h.node->margin_add_m(), 0.0);
+    // Without a filter in front (a bus with no hardware filtering): counted, not used.
+    hal::CanFrame f;
+    a.alive_counter = 0;
+    CHECK(CodecStatus::Ok == can::encode(a, kSelf + 1, f));
+    h.node->on_frame(f);
+    can::MonTarget t;
+    t.target_x_m = 41.0f;
+    t.target_y_m = 31.0f;
+    t.reason = 2;
+    CHECK(CodecStatus::Ok == can::encode(t, 19, f));
+    h.node->on_frame(f);
+    LONGS_EQUAL(2, h.node->counters().frames_for_others);
+    DOUBLES_EQUAL(0.0, h.node->margin_add_m(), 0.0);
+    DOUBLES_EQUAL(40.0, h.node->target_x_m(), 0.01);
+}
+
+TEST(UgvNode, BadAdviceFramesAreRejectedAndCounted) {
+    Harness h;
+    h.tick_once(1);
+    h.handoff(40.0f, 30.0f);
+    can::MonAdvice a = advice_of(1.0f, 0.5f, 1);
+    hal::CanFrame f;
+    a.alive_counter = h.advice_tx.next();
+    CHECK(CodecStatus::Ok == can::encode(a, kSelf, f));
+    hal::CanFrame corrupt = f;
+    corrupt.data[3] ^= 0x10u;
+    h.node->on_frame(corrupt);  // bad CRC
+    h.node->on_frame(f);        // good
+    h.node->on_frame(f);        // the same counter again: stale
+    // Level 3 does not exist (DBC maximum 2): out of range, with a valid CRC.
+    a.alive_counter = h.advice_tx.next();
+    h.node->on_frame(reencoded(a, kSelf, 7, 0x03u));  // Level: bits 56-57
+    CHECK(h.node->rejects().count(CodecStatus::BadCrc) == 1);
+    CHECK(h.node->rejects().count(CodecStatus::Repeated) == 1);
+    CHECK(h.node->rejects().count(CodecStatus::OutOfRange) == 1);
+    DOUBLES_EQUAL(1.0, h.node->margin_add_m(), 0.01);  // only the good frame was taken
+}
+
+TEST(UgvNode, CorrectedTargetIsAdoptedAndReached) {
+    Harness h;
+    h.tick_once(1);
+    h.handoff(40.0f, 30.0f);
+    can::MonTarget t;
+    t.target_x_m = 42.0f;
+    t.target_y_m = 31.0f;
+    t.reason = 2;
+    h.send(t, kSelf, h.target_tx);
+    for (int k = 0; k < 1000; ++k) h.tick_once(1);
+    LONGS_EQUAL(1, h.node->counters().targets_adopted);
+    DOUBLES_EQUAL(42.0, h.node->target_x_m(), 0.002);
+    CHECK(std::hypot(h.x - 42.0, h.y - 31.0) <= 0.15);
+}
+
+TEST(UgvNode, TargetInsideAnObstacleMarginIsRefused) {
+    Harness h;
+    h.tick_once(1);
+    can::MonTarget t;
+    t.target_x_m = 30.0f;
+    t.target_y_m = 30.0f;
+    h.send(t, kSelf, h.target_tx);  // before any handoff: nothing to correct
+    h.tick_once(1);
+    h.handoff(40.0f, 30.0f);
+    t.target_x_m = 65.0f;  // 4 m from the obstacle's centre (r = 5 m): inside
+    t.target_y_m = 19.0f;
+    h.send(t, kSelf, h.target_tx);
+    t.target_x_m = 70.01f;  // 1 cm outside r_o, inside the base margin (2 cm)
+    t.target_y_m = 15.0f;
+    h.send(t, kSelf, h.target_tx);
+    h.tick_once(1);
+    LONGS_EQUAL(3, h.node->counters().targets_refused);
+    LONGS_EQUAL(0, h.node->counters().targets_adopted);
+    DOUBLES_EQUAL(40.0, h.node->target_x_m(), 0.002);
 }
 
 TEST(UgvNode, CorruptedHandoffIsRejectedAndCounted) {

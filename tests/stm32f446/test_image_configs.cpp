@@ -43,6 +43,7 @@ void check_planner(const fleet::planner::PlannerParams& a, const fleet::planner:
     CHECK_EQUAL(a.inter_ugv, b.inter_ugv);
     CHECK_EQUAL(a.min_separation_m, b.min_separation_m);
     CHECK_EQUAL(a.inter_ugv_gamma, b.inter_ugv_gamma);
+    CHECK_EQUAL(a.reach_target_in_obstacle, b.reach_target_in_obstacle);
 }
 }  // namespace
 
@@ -99,7 +100,19 @@ TEST(ImageConfigs, MonitorConfigEqualsTheHostOne) {
         CHECK_EQUAL(host.obstacle[k].vel_y_mps, image.obstacle[k].vel_y_mps);
     }
     CHECK_EQUAL(host.monitored, image.monitored);
-    CHECK_EQUAL(host.warning_level_m, image.warning_level_m);
-    CHECK_EQUAL(host.advice_margin_m, image.advice_margin_m);
-    CHECK_EQUAL(host.advice_gamma_scale, image.advice_gamma_scale);
+    STRCMP_EQUAL(host.advice_formula, image.advice_formula);
+    CHECK_EQUAL(host.advice.warning_level_m, image.advice.warning_level_m);
+    CHECK_EQUAL(host.advice.clear_level_m, image.advice.clear_level_m);
+    CHECK_EQUAL(host.advice.horizon_s, image.advice.horizon_s);
+    UNSIGNED_LONGS_EQUAL(host.advice.trend_ticks, image.advice.trend_ticks);
+    CHECK_EQUAL(host.advice.margin_max_m, image.advice.margin_max_m);
+    CHECK_EQUAL(host.advice.margin_rate_mps, image.advice.margin_rate_mps);
+    CHECK_EQUAL(host.advice.barrier_floor_m, image.advice.barrier_floor_m);
+    CHECK_EQUAL(host.advice.gamma_scale, image.advice.gamma_scale);
+    CHECK_EQUAL(host.advice.base_margin_m, image.advice.base_margin_m);
+    CHECK_EQUAL(host.advice.period_s, image.advice.period_s);
+    CHECK_EQUAL(host.correct_targets, image.correct_targets);
+    CHECK_EQUAL(host.target_clearance_m, image.target_clearance_m);
+    CHECK_EQUAL(host.reach_epsilon_m, image.reach_epsilon_m);
+    CHECK_EQUAL(host.t_f_s, image.t_f_s);
 }

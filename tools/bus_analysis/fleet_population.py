@@ -23,10 +23,15 @@ POPULATION_OF_FAMILY = {
     "UGV_Setpoint": "ugvs",
     "UGV_State": "ugvs",
     "UGV_Status": "ugvs",
+    "MON_Advice": "ugvs",           # monitor -> UGV i, every planning tick
+    "MON_Target": "ugvs",
+    "MON_Robustness": "formulas",   # one ID per formula of the monitor's spec
+    "MON_Members": "formulas",
 }
 
-# sim_host/scenarios/paper_default.json (paper §4: 20 UAVs, 20 UGVs).
-DEFAULT_POPULATION = {"uavs": 20, "ugvs": 20}
+# sim_host/scenarios/paper_default.json (paper §4: 20 UAVs, 20 UGVs) and the 8 formulas of
+# specs/phi.sastl, the spec the mission's monitor runs.
+DEFAULT_POPULATION = {"uavs": 20, "ugvs": 20, "formulas": 8}
 
 
 def select_on_bus(messages, population, family_instances=None):

@@ -14,6 +14,7 @@ from typing import List, Optional
 FLEET_UAVS = 20
 FLEET_UGVS = 20
 FAMILY_STRIDE = 0x20  # IDs reserved per per-vehicle family: room for 32 vehicles
+MAX_FORMULAS = 12     # per-formula monitor families: firmware/monitor/limits.hpp kMaxFormulas
 
 # Resolutions fixed by DESIGN §5: positions <= 2 mm, velocities <= 1 mm/s.
 POS_FACTOR = 0.002
@@ -146,29 +147,51 @@ def families():
                "an obstacle UAV i detected; re-sent at t_c as the handoff obstacle list", obstacle_fields()))
     add(Family("UAV_ObstacleMotion", 0x200, FLEET_UAVS, "UAV_{i}", 100, "Event",
                "velocity of the obstacle in UAV i's last UAV_ObstacleDet", motion_fields()))
-    add(Family("UAV_Handoff", 0x220, FLEET_UAVS, "UAV_{i}", 100, "Event",
-               "at t_c: UAV i's target x* (its final ground position) for its UGV", [
+    add(Family("UAV_Handoff", 0x220, FLEET_UAVS, "UAV_{i}", 1000, "Event",
+               "at t_c: UAV i's target x* (its final ground position) for its UGV; sent once per mission", [
                    position("TargetX", "target x*"),
                    position("TargetY", "target y*"),
                    Signal("UgvIndex", 5, maximum=31, comment="UGV assigned to this target (paper: UGV i)"),
                    Signal("ObstacleCount", 5, maximum=16, comment="obstacles in the list that follows"),
                ]))
-    add(Family("MON_Advice", 0x300, 1, "MONITOR", 100, "Event",
-               "monitored mode: raise the obstacle margin of one UGV (Table 2 adjustment)", [
-                   Signal("UgvIndex", 5, maximum=31, comment="UGV the advice is for"),
-                   Signal("MarginAdd", 8, 0.01, 0.0, 0.0, 2.55, unit="m", comment="added to r_o in the UGV's CBF"),
-                   Signal("GammaScale", 8, 1.0 / 255.0, 0.0, 0.0, 1.0, comment="multiplies the class-K gain"),
-                   Signal("Level", 2, maximum=3, comment="0 clear, 1 warning, 2 critical"),
+    add(Family("MON_Advice", 0x240, FLEET_UGVS, "MONITOR", 100, "Cyclic",
+               "every planning tick, per UGV: its robustness in the advice formula (phi3's body, per member, "
+               "from the SaSTL engine), the trend, and in monitored mode the advice (Table 2 adjustment)", [
+                   Signal("Rho", 16, 0.01, 0.0, -300.0, 300.0, signed=True, unit="m",
+                          comment="robustness of the advice formula's binder body for this UGV at the sample; "
+                                  "+-300 = saturated"),
+                   Signal("RhoRate", 14, VEL_FACTOR, 0.0, -8.0, 8.0, signed=True, unit="m/s",
+                          comment="least-squares trend of Rho over the policy's window; +-8 = saturated"),
+                   Signal("MarginAdd", 8, 0.01, 0.0, 0.0, 2.55, unit="m",
+                          comment="added to the margin of the UGV's obstacle barriers (ramped)"),
+                   Signal("GammaScale", 6, 1.0 / 63.0, 0.0, 0.0, 1.0, comment="multiplies the class-K gain; 1 = none"),
+                   Signal("Level", 2, maximum=2, comment="0 clear, 1 warning, 2 critical"),
                ]))
-    add(Family("MON_Robustness", 0x310, 1, "MONITOR", 100, "Cyclic",
-               "online robustness interval of one formula (per agent or aggregate)", [
-                   Signal("Formula", 4, maximum=15, comment="formula number (specs/)"),
-                   Signal("Agent", 6, maximum=63, comment="agent index; 63 = aggregate over agents"),
+    add(Family("MON_Target", 0x260, FLEET_UGVS, "MONITOR", 1000, "Event",
+               "corrected target x* for UGV i: the handoff's target fails phi3's predicate with clearance "
+               "(inside an obstacle, its margin, or a moving obstacle's track); at most once per second per UGV", [
+                   position("TargetX", "corrected target x"),
+                   position("TargetY", "corrected target y"),
+                   Signal("Reason", 2, maximum=3, comment="1 inside obstacle, 2 inside margin, 3 on a moving obstacle's track"),
+               ]))
+    add(Family("MON_Robustness", 0x310, MAX_FORMULAS, "MONITOR", 200, "Cyclic",
+               "every 2nd tick, per formula f (the spec's order): online robustness interval of rho(phi_f, 0)", [
                    Signal("RobLower", 20, 0.001, 0.0, -500.0, 500.0, signed=True, unit="m",
                           comment="lower bound of the robustness; -500 = unbounded"),
                    Signal("RobUpper", 20, 0.001, 0.0, -500.0, 500.0, signed=True, unit="m",
                           comment="upper bound of the robustness; 500 = unbounded"),
                    Signal("Verdict", 2, maximum=3, comment="0 open, 1 satisfied, 2 violated, 3 unknown"),
+               ]))
+    add(Family("MON_Members", 0x330, MAX_FORMULAS, "MONITOR", 500, "Cyclic",
+               "every 5th tick, per formula f: values of up to three members of its outermost binder "
+               "(per signal, UAV or UGV), members in rotation", [
+                   Signal("FirstMember", 6, maximum=63, comment="member (slot) index of Value0"),
+                   Signal("Count", 2, maximum=3, comment="values in this frame"),
+                   Signal("Exact", 2, maximum=1, comment="1: final values at the sample; 0: lower bounds so far"),
+                   Signal("Value0", 14, 0.02, 0.0, -163.84, 163.82, signed=True, unit="m",
+                          comment="member value (its lower bound when not exact); -163.84 = unbounded below"),
+                   Signal("Value1", 14, 0.02, 0.0, -163.84, 163.82, signed=True, unit="m", comment="next member"),
+                   Signal("Value2", 14, 0.02, 0.0, -163.84, 163.82, signed=True, unit="m", comment="next member"),
                ]))
     add(Family("MON_Verdict", 0x320, 1, "MONITOR", 1000, "Event",
                "final report line: robustness of one formula and what decided it", [

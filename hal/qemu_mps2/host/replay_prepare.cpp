@@ -57,8 +57,14 @@ std::set<std::uint32_t> own_ids(replay::Role role, std::uint8_t i) {
                     UavObstacleDet::kBaseId + i, UavObstacleMotion::kBaseId + i, UavHandoff::kBaseId + i,
                     UavStatus::kBaseId + i};
         case replay::Role::Ugv: return {UgvSetpoint::kBaseId + i, UgvStatus::kBaseId + i};
-        case replay::Role::Monitor:
-            return {MonAdvice::kBaseId, MonRobustness::kBaseId, MonVerdict::kBaseId, MonStatus::kBaseId};
+        case replay::Role::Monitor: {
+            std::set<std::uint32_t> ids = {MonVerdict::kBaseId, MonStatus::kBaseId};
+            for (std::uint32_t k = 0; k < MonAdvice::kInstances; ++k) ids.insert(MonAdvice::kBaseId + k);
+            for (std::uint32_t k = 0; k < MonTarget::kInstances; ++k) ids.insert(MonTarget::kBaseId + k);
+            for (std::uint32_t k = 0; k < MonRobustness::kInstances; ++k) ids.insert(MonRobustness::kBaseId + k);
+            for (std::uint32_t k = 0; k < MonMembers::kInstances; ++k) ids.insert(MonMembers::kBaseId + k);
+            return ids;
+        }
     }
     return {};
 }

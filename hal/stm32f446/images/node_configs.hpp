@@ -6,6 +6,7 @@
 // a board node runs with what a host node would get from the same file (checked by
 // tests/stm32f446/test_image_configs.cpp).
 #include <cstdint>
+#include <cstring>
 
 #include "fleet_image/scenario_values.hpp"
 #include "nodes/monitor_node.hpp"
@@ -79,6 +80,7 @@ inline planner::PlannerParams planner_params() {
     if (scenario::k_planner_inter_ugv.present) p.inter_ugv = scenario::k_planner_inter_ugv.value;
     p.period_s = kTickPeriodS;
     p.epsilon_m = static_cast<float>(scenario::k_epsilon_m);
+    p.reach_target_in_obstacle = scenario::k_target_policy == 2;
     return p;
 }
 
@@ -111,7 +113,25 @@ inline nodes::MonitorNodeConfig monitor_config() {
         c.obstacle[k] = {o.x_m, o.y_m, o.radius_m, o.vel_x_mps, o.vel_y_mps};
     }
     c.monitored = !scenario::k_monitor_baseline;
-    detail::apply(c.warning_level_m, scenario::k_monitor_warning_level_m);
+    std::strncpy(c.advice_formula, scenario::k_advice_formula, sizeof c.advice_formula - 1);
+    c.advice_formula[sizeof c.advice_formula - 1] = '\0';
+    guidance::AdviceParams& a = c.advice;
+    detail::apply(a.warning_level_m, scenario::k_monitor_warning_level_m);
+    detail::apply(a.warning_level_m, scenario::k_advice_warning_level_m);
+    detail::apply(a.clear_level_m, scenario::k_advice_clear_level_m);
+    detail::apply(a.horizon_s, scenario::k_advice_horizon_s);
+    if (scenario::k_advice_trend_ticks.present) a.trend_ticks = static_cast<std::uint8_t>(scenario::k_advice_trend_ticks.value);
+    detail::apply(a.margin_max_m, scenario::k_advice_margin_max_m);
+    detail::apply(a.margin_rate_mps, scenario::k_advice_margin_rate_mps);
+    detail::apply(a.barrier_floor_m, scenario::k_advice_barrier_floor_m);
+    detail::apply(a.gamma_scale, scenario::k_advice_gamma_scale);
+    const planner::PlannerParams p = planner_params();
+    a.base_margin_m = planner::slack_intrusion_m(p, 1.0f) + p.margin_m;
+    a.period_s = kTickPeriodS;
+    c.correct_targets = scenario::k_target_policy == 1;
+    detail::apply(c.target_clearance_m, scenario::k_monitor_target_clearance_m);
+    c.reach_epsilon_m = static_cast<float>(scenario::k_epsilon_m);
+    c.t_f_s = static_cast<float>(scenario::k_t_f_s);
     return c;
 }
 

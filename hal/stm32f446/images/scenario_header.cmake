@@ -54,7 +54,12 @@ function(fleet_generate_scenario_header json_path out_path)
         "planner_kappa_f:planner:kappa_f" "planner_slack_penalty:planner:slack_penalty" "planner_eta:planner:eta"
         "planner_gamma:planner:gamma" "planner_margin_m:planner:margin_m" "planner_max_speed_mps:planner:max_speed_mps"
         "planner_max_accel_mps2:planner:max_accel_mps2" "planner_min_separation_m:planner:min_separation_m"
-        "planner_inter_ugv_gamma:planner:inter_ugv_gamma" "monitor_warning_level_m:monitor:warning_level_m")
+        "planner_inter_ugv_gamma:planner:inter_ugv_gamma" "monitor_warning_level_m:monitor:warning_level_m"
+        "advice_warning_level_m:monitor:advice:warning_level_m" "advice_clear_level_m:monitor:advice:clear_level_m"
+        "advice_horizon_s:monitor:advice:horizon_s" "advice_trend_ticks:monitor:advice:trend_ticks"
+        "advice_margin_max_m:monitor:advice:margin_max_m" "advice_margin_rate_mps:monitor:advice:margin_rate_mps"
+        "advice_barrier_floor_m:monitor:advice:barrier_floor_m" "advice_gamma_scale:monitor:advice:gamma_scale"
+        "monitor_target_clearance_m:monitor:target_clearance_m")
     string(APPEND h "\n")
     foreach(entry IN LISTS entries)
         string(REPLACE ":" ";" parts "${entry}")
@@ -92,6 +97,22 @@ function(fleet_generate_scenario_header json_path out_path)
     else()
         message(FATAL_ERROR "${json_path}: monitor.mode must be monitored or baseline (got ${v})")
     endif()
+
+    string(JSON v ERROR_VARIABLE err GET "${json}" monitor target_in_obstacle)
+    if(err OR v STREQUAL "stop")
+        string(APPEND h "constexpr int k_target_policy = 0;  // stop\n")
+    elseif(v STREQUAL "project")
+        string(APPEND h "constexpr int k_target_policy = 1;  // project\n")
+    elseif(v STREQUAL "reach")
+        string(APPEND h "constexpr int k_target_policy = 2;  // reach\n")
+    else()
+        message(FATAL_ERROR "${json_path}: monitor.target_in_obstacle must be stop, project or reach (got ${v})")
+    endif()
+    string(JSON v ERROR_VARIABLE err GET "${json}" monitor advice formula)
+    if(err)
+        set(v "phi3")
+    endif()
+    string(APPEND h "constexpr const char* k_advice_formula = \"${v}\";\n")
 
     # Signals {x, y, variance} and obstacles {x, y, r, vx, vy}; one spare entry keeps the
     # arrays non-empty.
