@@ -1,5 +1,6 @@
 #include "inproc/inproc_mission.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "apps/node_params.hpp"
@@ -10,11 +11,31 @@ namespace fleet::sim {
 
 namespace {
 constexpr hal::TimeNs kStageNs = 1000;  // lets each stage's frames be delivered before the next
+
+/// Median of back-to-back readings of `clock` (running), ns: the overhead one timed interval carries.
+double clock_read_ns(ThreadCpuClock& clock) {
+    constexpr int kPairs = 101;
+    hal::TimeNs d[kPairs];
+    clock.set_running(true);
+    for (hal::TimeNs& x : d) {
+        const hal::TimeNs a = clock.now_ns();
+        x = clock.now_ns() - a;
+    }
+    clock.set_running(false);
+    std::nth_element(d, d + kPairs / 2, d + kPairs);
+    return static_cast<double>(d[kPairs / 2]);
+}
 }
 
 InProcessMission::InProcessMission(const Scenario& scenario, const InProcessOptions& options)
     : scenario_(scenario), options_(options) {
-    if (options.real_cpu_clock) cpu_clock_ = &posix_clock_;
+    if (options.real_cpu_clock) {
+        // The planning layer (UGVs, monitor) on thread CPU time, as Table 2's timing row wants;
+        // the UAVs, which no table times, on the monotonic clock: a CPU-time read is a system
+        // call (~2 us on this VM) and 20 UAVs would double the cost of a timed run.
+        uav_clock_ = &posix_clock_;
+        cpu_clock_ = &thread_cpu_clock_;
+    }
     hal::loopback::LoopbackBusConfig cfg;
     cfg.pending_capacity = 4096;
     cfg.tx_queue_limit = 4096;
@@ -26,7 +47,7 @@ InProcessMission::InProcessMission(const Scenario& scenario, const InProcessOpti
         hal::CanFilter f[nodes::UavNode<100>::kFilterCount];
         nodes::UavNode<100>::acceptance_filters(static_cast<std::uint8_t>(i), f);
         uav_ports_.back()->set_filters(f, nodes::UavNode<100>::kFilterCount);
-        uavs_.push_back(std::make_unique<nodes::UavNode<100>>(uav_config(scenario, i), *uav_ports_.back(), *cpu_clock_));
+        uavs_.push_back(std::make_unique<nodes::UavNode<100>>(uav_config(scenario, i), *uav_ports_.back(), *uav_clock_));
     }
     for (int i = 0; i < scenario.ugvs; ++i) {
         ugv_ports_.push_back(std::make_unique<hal::loopback::LoopbackPort>(*bus_));
@@ -35,6 +56,7 @@ InProcessMission::InProcessMission(const Scenario& scenario, const InProcessOpti
         ugv_ports_.back()->set_filters(f, nodes::UgvNode::kFilterCount);
         ugvs_.push_back(std::make_unique<nodes::UgvNode>(ugv_config(scenario, i), *ugv_ports_.back(), *cpu_clock_));
     }
+    ugv_steps_seen_.assign(ugvs_.size(), 0);
 }
 
 InProcessMission::~InProcessMission() = default;
@@ -55,6 +77,44 @@ void InProcessMission::deliver_to_nodes(int tick) {
         clock_.advance_by(kStageNs);  // the monitor hears this tick's centroids before its next SYNC
         while (monitor_port_->receive(f) == hal::CanStatus::Ok) monitor_->on_frame(f);
     }
+}
+
+void InProcessMission::collect_tick(int tick) {
+    // Read from the node objects, not from their CAN frames: nothing here touches the bus,
+    // so the frames are the same whether or not anyone collects.
+    const bool planning = core_->phase(tick) == 1;  // t in [t_c, t_f]: the planning layer's ticks
+    double tick_ns = 0;
+    bool stepped = false;
+    for (std::size_t i = 0; i < ugvs_.size(); ++i) {
+        const core::StepStats& st = ugvs_[i]->step_stats();
+        if (st.count() == ugv_steps_seen_[i]) continue;  // no step this tick
+        ugv_steps_seen_[i] = st.count();
+        if (!planning) continue;
+        stepped = true;
+        const double slack = ugvs_[i]->last_output().slack;
+        slack_sum_ += slack;
+        ++slack_steps_;
+        slack_max_ = std::max(slack_max_, slack);
+        if (slack > kSlackActive) {
+            slack_active_sum_ += slack;
+            ++slack_active_steps_;
+        }
+        tick_ns += static_cast<double>(st.last_ns());
+        ugv_plan_ns_sum_ += static_cast<double>(st.last_ns());
+        ++ugv_plan_steps_;
+    }
+    if (monitor_ && monitor_->step_stats().count() != monitor_steps_seen_) {
+        monitor_steps_seen_ = monitor_->step_stats().count();
+        if (planning) {
+            stepped = true;
+            tick_ns += static_cast<double>(monitor_->step_stats().last_ns());
+            monitor_plan_ns_sum_ += static_cast<double>(monitor_->step_stats().last_ns());
+        }
+    }
+    if (!stepped) return;
+    ++plan_ticks_;
+    plan_tick_ns_sum_ += tick_ns;
+    plan_tick_ns_max_ = std::max(plan_tick_ns_max_, tick_ns);
 }
 
 bool InProcessMission::run(MissionResult& result, std::string& error) {
@@ -94,13 +154,17 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
         bus_->process();
         core_->send_sync(tick);
         clock_.advance_by(kStageNs);
+        thread_cpu_clock_.set_running(core_->phase(tick) == 1);  // only planning ticks are timed
         deliver_to_nodes(tick);
+        collect_tick(tick);
         clock_.advance_by(kStageNs);
         while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
         core_->finish_tick(tick);
     }
     clock_.advance_by(kStageNs);
+    thread_cpu_clock_.set_running(false);
     deliver_to_nodes(ticks);  // the nodes' answers to the final SYNC
+    collect_tick(ticks);
     while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
     if (traces_) traces_->flush();
     result.sim = core_->counters();
@@ -131,6 +195,23 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
             result.formulas.push_back(o);
         }
     }
+    result.slack_steps = slack_steps_;
+    result.slack_active_steps = slack_active_steps_;
+    result.slack_mean = slack_steps_ ? slack_sum_ / static_cast<double>(slack_steps_) : 0.0;
+    result.slack_active_mean = slack_active_steps_ ? slack_active_sum_ / static_cast<double>(slack_active_steps_) : NAN;
+    result.slack_active_fraction =
+        slack_steps_ ? static_cast<double>(slack_active_steps_) / static_cast<double>(slack_steps_) : 0.0;
+    result.slack_max = slack_max_;
+    constexpr double kMsPerNs = 1e-6;
+    result.cpu_timed = options_.real_cpu_clock;
+    result.plan_ticks = plan_ticks_;
+    result.plan_tick_cpu_mean_ms = plan_ticks_ ? plan_tick_ns_sum_ / plan_ticks_ * kMsPerNs : 0.0;
+    result.plan_tick_cpu_max_ms = plan_tick_ns_max_ * kMsPerNs;
+    result.ugv_plan_step_cpu_mean_ms =
+        ugv_plan_steps_ ? ugv_plan_ns_sum_ / static_cast<double>(ugv_plan_steps_) * kMsPerNs : 0.0;
+    result.monitor_plan_tick_cpu_mean_ms = plan_ticks_ ? monitor_plan_ns_sum_ / plan_ticks_ * kMsPerNs : 0.0;
+    if (options_.real_cpu_clock) result.cpu_clock_read_ms = clock_read_ns(thread_cpu_clock_) * kMsPerNs;
+    result.true_min_clearance_m = core_->true_min_clearance_m();
     result.ticks = ticks;
     result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return true;

@@ -2,6 +2,8 @@
 // The whole mission in one process over the loopback bus: the same simulator core and
 // the same firmware nodes as the multi-process run over vcan, driven in lockstep by one
 // loop (deterministic; used by the Monte Carlo runs and the determinism test).
+#include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -10,6 +12,7 @@
 #include "hal/loopback/loopback_port.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/loopback/sim_clock.hpp"
+#include "inproc/thread_cpu_clock.hpp"
 #include "lockstep/sim_core.hpp"
 #include "monitor/compiled_spec.hpp"
 #include "nodes/monitor_node.hpp"
@@ -25,8 +28,9 @@ struct InProcessOptions {
     int kill_uav_at_tick = -1;  ///< fault injection: that UAV node stops answering (index kill_uav)
     int kill_uav = 0;
     std::string spec_path = std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl";  ///< empty: no monitor
-    /// Time the nodes' steps with CLOCK_MONOTONIC (Monte Carlo timing). Off by default: step
-    /// times go into status frames, and lockstep runs must stay bit-identical.
+    /// Time the nodes' steps (Monte Carlo timing): UGV and monitor nodes with the thread's CPU
+    /// clock (ThreadCpuClock), UAV nodes with CLOCK_MONOTONIC. Off by default: step times go
+    /// into status frames, and lockstep runs must stay bit-identical.
     bool real_cpu_clock = false;
 };
 
@@ -37,14 +41,44 @@ struct FormulaOutcome {
     bool unknown = false;
 };
 
+/// A planner slack above this counts as "active": the QP relaxed its CBF row (eq. 22).
+constexpr double kSlackActive = 1e-6;
+
 struct MissionResult {
     SimCounters sim;
     double wall_s = 0;
     int ticks = 0;
     std::vector<FormulaOutcome> formulas;  ///< the monitor's final report
-    double ugv_step_mean_ns = 0;           ///< planner node step, mean over UGVs and steps
+    /// Node steps, mean over nodes and every step (all phases; with real_cpu_clock the UGVs and
+    /// the monitor are timed on planning ticks only, their other steps count as 0).
+    double ugv_step_mean_ns = 0;
     double uav_step_mean_ns = 0;
     double monitor_step_mean_ns = 0;
+
+    // Slack delta of eq. (22), read from each planner's float output (UGV_Status.Slack is
+    // 0.001-quantised and capped at 4.095): one sample per UGV per planning tick, t in [t_c, t_f].
+    std::uint64_t slack_steps = 0;         ///< UGV planning steps sampled
+    std::uint64_t slack_active_steps = 0;  ///< of them with delta > kSlackActive
+    double slack_mean = 0;                 ///< over every UGV planning step
+    double slack_active_mean = NAN;        ///< over the active steps; NAN if none
+    double slack_active_fraction = 0;      ///< slack_active_steps / slack_steps
+    double slack_max = 0;
+
+    // Planning-layer CPU time per planning tick = every UGV node's step of the tick + the
+    // monitor node's tick (thread CPU time; 0 unless InProcessOptions::real_cpu_clock).
+    bool cpu_timed = false;
+    int plan_ticks = 0;                   ///< planning ticks timed
+    double plan_tick_cpu_mean_ms = 0;     ///< mean over planning ticks
+    double plan_tick_cpu_max_ms = 0;      ///< worst planning tick
+    double ugv_plan_step_cpu_mean_ms = 0;  ///< one UGV node's planning step, mean over UGVs and ticks
+    double monitor_plan_tick_cpu_mean_ms = 0;  ///< the monitor node's tick, mean over planning ticks
+    /// What one timed interval costs the clock itself: median of back-to-back reads, ms (a
+    /// CPU-time read is a system call; every step time above includes about this much).
+    double cpu_clock_read_ms = 0;
+
+    /// Ground-truth phi3 from the simulator's world (SimCore::true_min_clearance_m): min over
+    /// the planning ticks, UGVs and obstacles of |x^b - x^o| - r_o, metres; +inf without obstacles.
+    double true_min_clearance_m = NAN;
 };
 
 class InProcessMission {
@@ -60,12 +94,15 @@ public:
 
 private:
     void deliver_to_nodes(int tick);
+    /// After the nodes have answered SYNC(tick): the tick's planner slacks and step times.
+    void collect_tick(int tick);
 
     Scenario scenario_;
     InProcessOptions options_;
     hal::loopback::SimClock clock_;
     hal::loopback::SimClock fixed_clock_;  // default node "CPU clock": constant, so frames stay identical
-    const hal::Clock* cpu_clock_ = &fixed_clock_;
+    const hal::Clock* cpu_clock_ = &fixed_clock_;  // UGV and monitor nodes
+    const hal::Clock* uav_clock_ = &fixed_clock_;
     std::unique_ptr<hal::loopback::LoopbackBus> bus_;
     std::unique_ptr<hal::loopback::LoopbackPort> sim_port_;
     std::vector<std::unique_ptr<hal::loopback::LoopbackPort>> uav_ports_, ugv_ports_;
@@ -77,6 +114,15 @@ private:
     std::unique_ptr<nodes::MonitorNode> monitor_;
     std::vector<monitor::Cell> monitor_cells_;
     hal::lnx::PosixClock posix_clock_;
+    ThreadCpuClock thread_cpu_clock_;
+    // Per-tick collection (collect_tick): steps already seen, and the running sums.
+    std::vector<std::uint32_t> ugv_steps_seen_;
+    std::uint32_t monitor_steps_seen_ = 0;
+    double slack_sum_ = 0, slack_active_sum_ = 0, slack_max_ = 0;
+    std::uint64_t slack_steps_ = 0, slack_active_steps_ = 0;
+    double plan_tick_ns_sum_ = 0, plan_tick_ns_max_ = 0, ugv_plan_ns_sum_ = 0, monitor_plan_ns_sum_ = 0;
+    std::uint64_t ugv_plan_steps_ = 0;
+    int plan_ticks_ = 0;
     std::unique_ptr<TraceWriter> traces_;
     std::unique_ptr<BusLog> bus_log_;
     std::unique_ptr<SimCore> core_;

@@ -25,10 +25,28 @@ if(FLEET_VCAN_TESTS)
     endforeach()
 endif()
 
-# The 100-run Monte Carlo of Tables 1 and 2 (optimised build only: minutes under ASan).
+# The 100-run Monte Carlo of Tables 1 and 2 (optimised build only: minutes under ASan):
+# tables complete, then held to check_table2_floors.py's floors (the monitor's advice must
+# beat the baseline, Table 2; every formula nearly always holds, Table 1).
 if(FLEET_SLOW_TESTS)
     add_test(NAME mission_monte_carlo_tables
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_monte_carlo.sh $<TARGET_FILE:fleet_monte_carlo>
-            ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo 100)
+            ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo 100 ${FLEET_PYTHON})
     set_tests_properties(mission_monte_carlo_tables PROPERTIES LABELS "mission;release" TIMEOUT 900)
 endif()
+
+# The floors checker itself, on hand-written tables (fixtures/): passes on its floors, misses
+# each floor it should. A Python script test; nothing to build.
+add_test(NAME mission_monte_carlo_floors_checker
+    COMMAND ${FLEET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_check_table2_floors.py
+        ${CMAKE_CURRENT_SOURCE_DIR}/check_table2_floors.py ${CMAKE_CURRENT_SOURCE_DIR}/fixtures
+        ${CMAKE_CURRENT_BINARY_DIR}/floors_checker)
+set_tests_properties(mission_monte_carlo_floors_checker PROPERTIES LABELS "mission" TIMEOUT 60)
+
+# Monitored mode: the advice follows the spec's phi3 (the engine), corrected targets are clear.
+fleet_add_cpputest(test_advice_from_engine LABEL mission
+    SOURCES test_advice_from_engine.cpp
+    LIBS fleet_sim_core)
+target_compile_definitions(test_advice_from_engine PRIVATE
+    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
