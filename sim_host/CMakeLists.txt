@@ -9,6 +9,8 @@ add_library(fleet_sim_core STATIC
     scenario/scenario.cpp
     scenario/scenario_summary.cpp
     scenario/mission_spec.cpp
+    scenario/mission_check.cpp
+    security/key_file.cpp
     world/world.cpp
     trace/trace_writer.cpp
     lockstep/sim_core.cpp

@@ -14,9 +14,11 @@ enum class CodecStatus : std::uint8_t {
     NotFinite,    ///< encode: NaN or infinity in a physical value
     Repeated,     ///< alive counter did not advance
     Skipped,      ///< alive counter jumped: frames were lost
+    UnknownSender,  ///< an instance (vehicle, formula) beyond the configured mission
+    Stale,          ///< not fresh: a SYNC tick that does not advance (replay) or an end before the mission's end
 };
 
-constexpr std::uint8_t kCodecStatusCount = 8u;
+constexpr std::uint8_t kCodecStatusCount = 10u;
 
 constexpr const char* codec_status_name(CodecStatus s) {
     switch (s) {
@@ -28,6 +30,8 @@ constexpr const char* codec_status_name(CodecStatus s) {
         case CodecStatus::NotFinite: return "value not finite";
         case CodecStatus::Repeated: return "repeated alive counter";
         case CodecStatus::Skipped: return "skipped alive counter";
+        case CodecStatus::UnknownSender: return "sender not in the mission";
+        case CodecStatus::Stale: return "stale or out-of-sequence tick";
     }
     return "unknown";
 }

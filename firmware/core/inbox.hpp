@@ -16,9 +16,17 @@ class Inbox {
 public:
     static constexpr std::uint8_t kCapacity = Msg::kInstances;
 
-    explicit Inbox(std::uint8_t max_counter_delta = 1u) {
+    /// Up to kMaxLostInARow frames lost in a row are counted (lost_frames) but the next one is
+    /// taken: it is fresh, and rejecting it would turn one lost frame into two.
+    static constexpr std::uint8_t kMaxLostInARow = 2u;
+
+    explicit Inbox(std::uint8_t max_counter_delta = kMaxLostInARow + 1u) {
         for (auto& rx : sequence_) rx = AliveCounterRx(max_counter_delta);
     }
+
+    /// Instances at or beyond n (vehicles the mission does not have) are rejected as
+    /// UnknownSender: a forged frame on an unused ID never becomes data.
+    void limit_instances(std::uint8_t n) { limit_ = n < kCapacity ? n : kCapacity; }
 
     /// True when the frame's ID belongs to this family (cheap pre-dispatch test).
     static bool owns(const hal::CanFrame& f) {
@@ -28,9 +36,19 @@ public:
     /// Decodes and sequence-checks f; stores it on success. Rejections are counted in
     /// `rejects` with their reason and never change the stored value. O(fields).
     CodecStatus offer(const hal::CanFrame& f, RejectCounters& rejects) {
+        return offer(f, rejects, [](const Msg&) { return CodecStatus::Ok; });
+    }
+
+    /// As offer(), with a content check (`validate(msg)` returns Ok or a reason, e.g. Stale)
+    /// that runs before the sequence check: a frame it refuses does not advance the sender's
+    /// alive counter, so a forged frame cannot make the real next one look repeated.
+    template <class Validate>
+    CodecStatus offer(const hal::CanFrame& f, RejectCounters& rejects, Validate&& validate) {
         Msg m;
         std::uint8_t instance = 0;
         CodecStatus st = decode(f, m, instance);  // generated codec, found by ADL
+        if (st == CodecStatus::Ok && instance >= limit_) st = CodecStatus::UnknownSender;
+        if (st == CodecStatus::Ok) st = validate(static_cast<const Msg&>(m));
         if (st == CodecStatus::Ok) {
             const SequenceStatus seq = sequence_[instance].check(m.alive_counter);
             if (seq == SequenceStatus::Repeated) st = CodecStatus::Repeated;
@@ -59,6 +77,7 @@ private:
     AliveCounterRx sequence_[kCapacity];
     std::uint32_t accepted_[kCapacity] = {};
     std::uint64_t received_mask_ = 0;
+    std::uint8_t limit_ = kCapacity;
 };
 
 }  // namespace fleet::core

@@ -91,8 +91,8 @@ struct Node {
     float param = 0.0f;             ///< Count: c of count_sum/count_avg, k of atleast
     Domain domain;                  ///< Count, Aggregate
     bool temporal_below = false;    ///< this node or a descendant is F, G or U
-    std::uint16_t line = 0;         ///< source position, for diagnostics
-    std::uint16_t col = 0;
+    std::uint32_t line = 0;         ///< source position, for diagnostics
+    std::uint32_t col = 0;
 };
 
 struct FormulaInfo {
@@ -100,7 +100,7 @@ struct FormulaInfo {
     std::uint16_t first_node = 0;
     std::uint16_t root = 0;
     std::uint32_t horizon = 0;  ///< H(root) in ticks
-    std::uint16_t line = 0;
+    std::uint32_t line = 0;
 };
 
 struct CompiledSpec {

@@ -43,6 +43,7 @@ EngineStatus Engine::begin(const CompiledSpec& spec, const Population& pop, Cell
     pop_ = pop;
     mode_ = mode;
     for (auto& r : reports_) r = FormulaReport{};
+    nan_values_ = 0;
     for (auto& m : member_binder_) m = MemberBinder{};
     for (auto& c : formula_cells_) c = 0;
     if (spec.formula_count == 0 || !(spec.period_s > 0.0f)) return EngineStatus::BadSpec;
@@ -66,6 +67,7 @@ EngineStatus Engine::begin(const CompiledSpec& spec, const Population& pop, Cell
             if (spec.nodes[n].kind == NodeKind::Count) scratch_off[n] = arena_.take(layouts_[n].size());
         }
         const std::uint16_t no_binders[kMaxBinderDepth] = {};
+        planning_formula_ = f;
         const std::uint32_t need = mode == EvalMode::Anchored ? 0u : kForever;
         status_ = EngineStatus::Ok;
         if (!plan(info.root, no_binders, 0, 0, need, roots_[f])) return status_;
@@ -103,6 +105,7 @@ bool Engine::plan(std::uint16_t ast, const std::uint16_t* binders, std::uint8_t 
     s.depth = depth;
     for (std::uint8_t d = 0; d < depth; ++d) s.binder[d] = binders[d];
     s.delay = n.horizon;
+    s.formula = planning_formula_;
     s.first = first;
     s.need = need;
     std::uint64_t instances = 1;
@@ -268,7 +271,13 @@ void Engine::run(Stream& s, std::uint32_t k, const Snapshot* snap) {
             LocRef env[kMaxBinderDepth] = {};
             for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
                 decode(s, inst, env);
-                ring(s, inst, k) = instant_.eval(s.ast, env, *snap, index_);
+                float v = instant_.eval(s.ast, env, *snap, index_);
+                if (v != v) {  // NaN: no order, so no window may see it; the formula is undefined
+                    ++nan_values_;
+                    reports_[s.formula].undefined = true;
+                    v = kNegInf;
+                }
+                ring(s, inst, k) = v;
             }
             s.next_out = k + 1;
             return;

@@ -61,6 +61,9 @@ struct FormulaReport {
     bool rho0_final = false;        ///< rho(phi, 0) is known exactly
     float rho0 = 0.0f;              ///< rho(phi, 0) when rho0_final
     std::uint32_t decided_at = 0;   ///< samples stepped when the verdict left Pending
+    /// Some evaluation gave NaN (e.g. inf - inf in a predicate): the robustness is not
+    /// defined; the NaN was replaced by -inf and no verdict may be drawn from it.
+    bool undefined = false;
 };
 
 /// The members of a formula's outermost binder (members()): what the values are for.
@@ -123,12 +126,15 @@ public:
     std::uint32_t rejected_samples() const { return rejected_samples_; }
     /// Internal consistency counter: a window push beyond its planned capacity (never expected).
     std::uint32_t window_overflows() const { return window_overflows_; }
+    /// Instantaneous evaluations that gave NaN (each marks its formula undefined).
+    std::uint32_t nan_values() const { return nan_values_; }
 
 private:
     enum class Kind : std::uint8_t { Sample, Not, And, Or, Eventually, Always, Until, Count };
 
     struct Stream {
         Kind kind = Kind::Sample;
+        std::uint8_t formula = 0;              ///< the formula it belongs to
         std::uint16_t ast = 0;                 ///< compiled node
         std::uint16_t child[2] = {0, 0};       ///< stream nodes
         std::uint8_t depth = 0;                ///< binders in its context
@@ -206,6 +212,8 @@ private:
     void* sink_context_ = nullptr;
     std::uint32_t rejected_samples_ = 0;
     std::uint32_t window_overflows_ = 0;
+    std::uint32_t nan_values_ = 0;
+    std::uint8_t planning_formula_ = 0;
 };
 
 }  // namespace fleet::monitor

@@ -13,15 +13,15 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
         case NodeKind::False: return kNegInf;
         case NodeKind::Pred: return eval_expr(*spec_, node.expr, snap, env);
         case NodeKind::Not: return -eval(node.child[0], env, snap, index);
-        case NodeKind::And: {
+        case NodeKind::And: {  // NaN propagates (a comparison would drop it): the caller flags it
             const float a = eval(node.child[0], env, snap, index);
             const float b = eval(node.child[1], env, snap, index);
-            return a < b ? a : b;
+            return (a != a || b != b) ? a + b : (a < b ? a : b);
         }
         case NodeKind::Or: {
             const float a = eval(node.child[0], env, snap, index);
             const float b = eval(node.child[1], env, snap, index);
-            return a > b ? a : b;
+            return (a != a || b != b) ? a + b : (a > b ? a : b);
         }
         case NodeKind::Count: {
             const SlotLayout& layout = layouts_[n];

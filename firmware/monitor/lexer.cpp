@@ -117,7 +117,7 @@ Token Lexer::number(Token t) {
     // A letter glued to a number ("3x") is malformed, not two tokens.
     while (p_ < end_ && (is_alpha(*p_) || is_digit(*p_))) ++p_;
     t.len = static_cast<std::uint16_t>(p_ - start);
-    col_ = static_cast<std::uint16_t>(col_ + t.len);
+    col_ += t.len;
     t.kind = parse_decimal(start, t.len, t.number) ? Tok::Number : Tok::Invalid;
     return t;
 }
@@ -139,7 +139,7 @@ Token Lexer::next() {
         while (p_ < end_ && (is_alpha(*p_) || is_digit(*p_))) ++p_;
         t.kind = Tok::Ident;
         t.len = static_cast<std::uint16_t>(p_ - start);
-        col_ = static_cast<std::uint16_t>(col_ + t.len);
+        col_ += t.len;
         return t;
     }
     t.len = 1;

@@ -35,8 +35,8 @@ struct Token {
     Tok kind = Tok::End;
     const char* text = nullptr;
     std::uint16_t len = 0;
-    std::uint16_t line = 1;
-    std::uint16_t col = 1;
+    std::uint32_t line = 1;
+    std::uint32_t col = 1;
     float number = 0.0f;  ///< Tok::Number
 
     bool is(const char* word) const;  ///< Ident spelled exactly `word`
@@ -53,8 +53,8 @@ private:
 
     const char* p_;
     const char* end_;
-    std::uint16_t line_ = 1;
-    std::uint16_t col_ = 1;
+    std::uint32_t line_ = 1;
+    std::uint32_t col_ = 1;
 };
 
 /// Decimal literal "ddd[.ddd][e[+-]dd]" to float: exact mantissa and power of ten combined in

@@ -12,6 +12,10 @@ namespace fleet::monitor {
 /// C^op over the child robustness of the n members (values reordered). Monotone in every
 /// value, so applying it to lower and to upper bounds gives bounds.
 inline float count_robustness(CountOp op, float param, Cell* values, std::uint16_t n) {
+    // A NaN member has no order: the result is NaN (undefined), never a verdict.
+    for (std::uint16_t i = 0; i < n; ++i) {
+        if (values[i].f != values[i].f) return values[i].f;
+    }
     switch (op) {
         case CountOp::Min: {
             float r = kPosInf;
@@ -37,8 +41,10 @@ struct AggregateAcc {
     float max = kNegInf;
     float sum = 0.0f;
     std::uint16_t n = 0;
+    bool nan = false;  ///< some value was NaN: the aggregate is undefined
 
     void add(float v) {
+        if (v != v) nan = true;
         min = v < min ? v : min;
         max = v > max ? v : max;
         sum += v;
@@ -48,6 +54,8 @@ struct AggregateAcc {
 
 /// rho(A^op y >= c) = op - c, (sum - c)/n for sum; `<=` mirrors; sum/avg of nothing is -inf.
 inline float aggregate_robustness(AggOp op, bool ge, const AggregateAcc& a, float c) {
+    if (a.nan) return a.sum;  // NaN: the sum carries it
+    if (c != c) return c;
     float v = 0.0f;
     switch (op) {
         case AggOp::Min: v = a.min; break;

@@ -42,8 +42,8 @@ struct Item {
     bool formula = false;
     std::uint16_t node = 0;
     std::uint16_t begin = 0;
-    std::uint16_t line = 0;
-    std::uint16_t col = 0;
+    std::uint32_t line = 0;  // 32-bit: a long spec never wraps its positions
+    std::uint32_t col = 0;
 };
 
 struct Var {
@@ -80,7 +80,7 @@ private:
         tok_ = next_;
         next_ = lex_.next();
     }
-    TextBuffer error(LoadStatus s, std::uint16_t line, std::uint16_t col) {
+    TextBuffer error(LoadStatus s, std::uint32_t line, std::uint32_t col) {
         if (err_.status != LoadStatus::Ok) return TextBuffer(scratch_, sizeof scratch_);  // keep the first
         err_.status = s;
         err_.line = line;

@@ -22,8 +22,8 @@ enum class LoadStatus : std::uint8_t {
 
 struct LoadError {
     LoadStatus status = LoadStatus::Ok;
-    std::uint16_t line = 0;
-    std::uint16_t col = 0;
+    std::uint32_t line = 0;  // 32-bit: a long spec never wraps its positions
+    std::uint32_t col = 0;
     char message[112] = {};
 
     /// "<source>:<line>:<col>: <message>" into out (always terminated). Returns out.

@@ -18,6 +18,7 @@ constexpr float kAdviceRateMps = 8.0f;
 constexpr std::uint32_t kRobustnessEvery = 2;  // ticks (the DBC's 200 ms)
 constexpr std::uint32_t kMembersEvery = 5;     // ticks (500 ms)
 constexpr std::uint32_t kTargetEvery = 10;     // ticks (MON_Target at most once per second per UGV)
+constexpr float kNoTargetM = 1.0e4f;           // "no x* yet": phi4's predicate is far below 0 there
 
 float clamp(float v, float lo, float hi) {
     if (!(v == v)) return 0.0f;  // never NaN on the bus
@@ -36,12 +37,17 @@ std::uint8_t verdict_code(monitor::Verdict v, bool unknown) {
 
 MonitorNode::MonitorNode(const MonitorNodeConfig& config, const monitor::CompiledSpec& spec, hal::CanPort& port,
                          const hal::Clock& cpu_clock, monitor::Cell* cells, std::uint32_t cell_count)
-    : config_(config), spec_(spec), port_(port), cpu_clock_(cpu_clock), cells_(cells), cell_count_(cell_count) {
+    : config_(config), spec_(spec), port_(port), cpu_clock_(cpu_clock), sync_gate_(config.end_tick), cells_(cells),
+      cell_count_(cell_count) {
     // A fleet is at most what the CAN plan has IDs for; the state arrays are that long.
     config_.uavs = config.uavs < can::UavState::kInstances ? config.uavs : can::UavState::kInstances;
     config_.ugvs = config.ugvs < can::UgvState::kInstances ? config.ugvs : can::UgvState::kInstances;
     population_.count[static_cast<std::uint8_t>(LocType::Uav)] = config_.uavs;
     population_.count[static_cast<std::uint8_t>(LocType::Ugv)] = config_.ugvs;
+    uav_in_.limit_instances(config_.uavs);
+    centroid_in_.limit_instances(config_.uavs);
+    handoff_in_.limit_instances(config_.uavs);
+    ugv_in_.limit_instances(config_.ugvs);
     config_.signals = config.signals < MonitorNodeConfig::kMaxSignals ? config.signals : MonitorNodeConfig::kMaxSignals;
     config_.obstacles =
         config.obstacles < MonitorNodeConfig::kMaxObstacles ? config.obstacles : MonitorNodeConfig::kMaxObstacles;
@@ -64,7 +70,7 @@ MonitorNode::MonitorNode(const MonitorNodeConfig& config, const monitor::Compile
 
 void MonitorNode::on_frame(const hal::CanFrame& f) {
     if (sync_in_.owns(f)) {
-        if (sync_in_.offer(f, rejects_) == CodecStatus::Ok) on_sync(sync_in_.latest(0));
+        if (sync_gate_.offer(sync_in_, f, rejects_)) on_sync(sync_in_.latest(0));
     } else if (uav_in_.owns(f)) {
         uav_in_.offer(f, rejects_);
     } else if (ugv_in_.owns(f)) {
@@ -77,6 +83,8 @@ void MonitorNode::on_frame(const hal::CanFrame& f) {
         const can::UavHandoff& h = handoff_in_.latest(i);
         if (h.ugv_index >= config_.ugvs) return;
         const std::uint8_t b = h.ugv_index;
+        // A repeated handoff (same x*) keeps the correction; a new x* is checked afresh.
+        if (has_target_[b] && h.target_x_m == original_x_[b] && h.target_y_m == original_y_[b]) return;
         has_target_[b] = true;
         corrected_[b] = false;
         original_x_[b] = target_x_[b] = h.target_x_m;
@@ -160,10 +168,16 @@ void MonitorNode::take_sample(std::uint32_t k) {
     }
     for (std::uint8_t i = 0; i < config_.ugvs; ++i) {
         trustworthy = age_ok(ugv_age_[i]) && trustworthy;
-        if (!coverage && !has_target_[i]) trustworthy = false;  // phi4 needs the handoff's x*
-        const float tx = has_target_[i] ? target_x_[i] : ugv_x_[i], ty = has_target_[i] ? target_y_[i] : ugv_y_[i];
+        // phi4 needs the handoff's x*. The UAVs repeat it every second; until it is here the
+        // sample carries a target far away (phi4's F cannot pick a fake "reached" from it), and
+        // only beyond kTargetWaitTicks into planning is the sample untrustworthy.
+        if (!coverage && !has_target_[i]) {
+            if (planning_samples_ > kTargetWaitTicks) trustworthy = false;
+        }
+        const float tx = has_target_[i] ? target_x_[i] : kNoTargetM, ty = has_target_[i] ? target_y_[i] : kNoTargetM;
         snapshot_.set({LocType::Ugv, i}, monitor::Location{ugv_x_[i], ugv_y_[i], tx, ty});
     }
+    if (!coverage) ++planning_samples_;
     const float t_s = static_cast<float>(k) * tick_period_s_;
     for (std::uint8_t s = 0; s < config_.signals; ++s) {
         const MonitoredSignal& g = config_.signal[s];
@@ -185,7 +199,7 @@ void MonitorNode::take_sample(std::uint32_t k) {
 void MonitorNode::publish(bool final_report) {
     for (std::uint8_t f = 0; f < engine_.formula_count(); ++f) {
         const monitor::FormulaReport& r = engine_.report(f);
-        const std::uint8_t verdict = verdict_code(r.verdict, unknown_);
+        const std::uint8_t verdict = verdict_code(r.verdict, unknown_ || r.undefined);
         if (final_report) {
             can::MonVerdict v;
             v.formula = f;
@@ -235,6 +249,13 @@ void MonitorNode::check_targets(std::uint32_t tick) {
     for (std::uint8_t b = 0; b < config_.ugvs && b < kUgvs; ++b) {
         if (!has_target_[b]) continue;
         if (corrected_[b] && tick - target_sent_tick_[b] < kTargetEvery) continue;
+        if (corrected_[b]) {  // repeated once per second, so a lost frame costs a UGV at most 1 s
+            can::MonTarget m;
+            m.target_x_m = target_x_[b];
+            m.target_y_m = target_y_[b];
+            m.reason = last_reason_[b];
+            if (send(m, target_tx_[b], b)) target_sent_tick_[b] = tick;
+        }
         const guidance::TargetCheck c = guidance::check_target(target_x_[b], target_y_[b], tracked_, config_.obstacles,
                                                                t_s, config_.t_f_s, margin + config_.target_clearance_m,
                                                                config_.reach_epsilon_m);
@@ -248,6 +269,7 @@ void MonitorNode::check_targets(std::uint32_t tick) {
         m.target_y_m = c.y_m;
         m.reason = static_cast<std::uint8_t>(c.verdict);
         if (!send(m, target_tx_[b], b)) continue;  // out of the CAN range: not sent, counted by tx_
+        last_reason_[b] = m.reason;
         target_x_[b] = c.x_m;
         target_y_[b] = c.y_m;
         corrected_[b] = true;

@@ -37,6 +37,7 @@
 #include "guidance/advice_policy.hpp"
 #include "guidance/target_check.hpp"
 #include "nodes/frame_tx.hpp"
+#include "nodes/sync_gate.hpp"
 
 namespace fleet::nodes {
 
@@ -67,6 +68,7 @@ struct MonitorNodeConfig {
     float target_clearance_m = 0.05f;  ///< zone r_o + base margin (+ advice margin_max) + this
     float reach_epsilon_m = 0.15f;     ///< corrected targets lie this much further out (phi4's epsilon)
     float t_f_s = 200.0f;              ///< moving obstacles' tracks are checked up to here
+    std::uint32_t end_tick = 0;        ///< the SYNC tick that ends the mission; an earlier "ended" is rejected (0: any)
 };
 
 
@@ -87,6 +89,9 @@ public:
     /// says CellsTooFew when it is short).
     static constexpr std::uint32_t kHostCells = 16384;
     static constexpr std::uint8_t kHoldTicks = 5;
+    /// Planning samples a UGV may lack its handoff (the UAVs repeat it every 10 ticks) before the
+    /// sample is untrustworthy: two repetitions lost.
+    static constexpr std::uint32_t kTargetWaitTicks = 25;
 
     /// `spec` and `cells` (the engine's state, `cell_count` of them) must outlive the node.
     /// begin_status() tells whether the engine accepted the spec in those cells.
@@ -102,6 +107,7 @@ public:
     const core::StepStats& step_stats() const { return step_stats_; }
     const TxCounters& tx_counters() const { return tx_; }
     bool finished() const { return finished_; }
+    bool mission_ended() const { return sync_gate_.ended(); }
     /// The advice formula was found in the spec and its outermost binder ranges over the UGVs.
     bool advice_formula_ok() const { return advice_formula_ < engine_.formula_count(); }
     std::uint8_t advice_formula() const { return advice_formula_; }
@@ -131,6 +137,7 @@ private:
     monitor::Snapshot snapshot_;
 
     core::Inbox<can::SimSync> sync_in_;
+    SyncGate sync_gate_;
     core::Inbox<can::UavState> uav_in_;
     core::Inbox<can::UgvState> ugv_in_;
     core::Inbox<can::UavCentroid> centroid_in_;
@@ -153,6 +160,7 @@ private:
     float original_x_[kUgvs] = {}, original_y_[kUgvs] = {};      ///< the handoff's x*
     bool corrected_[kUgvs] = {};
     std::uint32_t target_sent_tick_[kUgvs] = {};
+    std::uint8_t last_reason_[kUgvs] = {};
     guidance::AdvicePolicy policy_[kUgvs];
     std::uint8_t advice_formula_ = 0xFF;
     guidance::TrackedObstacle tracked_[MonitorNodeConfig::kMaxObstacles];
@@ -160,6 +168,7 @@ private:
     monitor::SlotIndex member_cursor_[monitor::kMaxFormulas] = {};
 
     bool unknown_ = false;
+    std::uint32_t planning_samples_ = 0;
     bool finished_ = false;
     std::uint32_t tick_ = 0;
     float tick_period_s_ = 0.1f;

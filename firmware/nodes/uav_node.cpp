@@ -29,7 +29,17 @@ std::uint8_t pop_front(std::uint8_t* q, std::uint8_t& n) {
 
 template <int N>
 UavNode<N>::UavNode(const UavNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock)
-    : config_(config), port_(port), cpu_clock_(cpu_clock), controller_(config.coverage) {}
+    : config_(config), port_(port), cpu_clock_(cpu_clock), controller_(config.coverage),
+      sync_gate_(config.mission.end_tick) {
+    const std::uint8_t uavs = config.mission.uavs;
+    states_in_.limit_instances(uavs);
+    signal_sense_in_.limit_instances(uavs);
+    obstacle_sense_in_.limit_instances(uavs);
+    obstacle_motion_in_.limit_instances(uavs);
+    signal_det_in_.limit_instances(uavs);
+    obstacle_det_in_.limit_instances(uavs);
+    obstacle_motion_det_in_.limit_instances(uavs);
+}
 
 template <int N>
 void UavNode<N>::acceptance_filters(std::uint8_t uav_index, hal::CanFilter* out) {
@@ -50,7 +60,7 @@ void UavNode<N>::on_frame(const hal::CanFrame& f) {
     const std::uint8_t self = config_.uav_index;
     const auto instance_of = [&f](std::uint32_t base) { return static_cast<std::uint8_t>(f.id - base); };
     if (sync_in_.owns(f)) {
-        if (sync_in_.offer(f, rejects_) == CodecStatus::Ok) on_sync(sync_in_.latest(0));
+        if (sync_gate_.offer(sync_in_, f, rejects_)) on_sync(sync_in_.latest(0));
     } else if (states_in_.owns(f)) {
         states_in_.offer(f, rejects_);
     } else if (signal_sense_in_.owns(f)) {
@@ -101,7 +111,11 @@ void UavNode<N>::on_sync(const can::SimSync& sync) {
         have_command_ = states_in_.has(config_.uav_index);
         coverage_step(sync);
     } else if (sync.phase == 1) {
-        if (!handed_off_) send_handoff(sync);
+        if (!handed_off_) {
+            send_handoff(sync);
+        } else {
+            repeat_handoff(sync);
+        }
         hold_step(sync);
         have_command_ = true;
     }
@@ -166,6 +180,9 @@ void UavNode<N>::send_handoff(const can::SimSync& sync) {
     h.ugv_index = self;
     h.obstacle_count = obstacles_.count();
     send(h, handoff_tx_);
+    handoff_ = h;
+    have_handoff_ = true;
+    handoff_tick_ = sync.tick;
     for (std::uint8_t k = 0; k < obstacles_.count(); ++k) {
         const Obstacle& o = obstacles_[k];
         can::UavObstacleDet d;
@@ -179,6 +196,26 @@ void UavNode<N>::send_handoff(const can::SimSync& sync) {
         mo.vel_y_mps = o.vel_y_mps;
         send(mo, obstacle_motion_tx_);
     }
+}
+
+template <int N>
+void UavNode<N>::repeat_handoff(const can::SimSync& sync) {
+    if (!have_handoff_) return;
+    if ((sync.tick - handoff_tick_) % kHandoffRepeatTicks == 0) send(handoff_, handoff_tx_);
+    if (obstacles_.count() == 0) return;
+    // One obstacle of the list per tick: each ID stays within its DBC minimum inter-arrival.
+    if (repeat_cursor_ >= obstacles_.count()) repeat_cursor_ = 0;
+    const Obstacle& o = obstacles_[repeat_cursor_++];
+    can::UavObstacleDet d;
+    d.obstacle_index = o.index;
+    ObstacleBook::position_at(o, sync.tick, tick_period_s_, d.pos_x_m, d.pos_y_m);
+    d.radius_m = o.radius_m;
+    send(d, obstacle_det_tx_);
+    can::UavObstacleMotion mo;
+    mo.obstacle_index = o.index;
+    mo.vel_x_mps = o.vel_x_mps;
+    mo.vel_y_mps = o.vel_y_mps;
+    send(mo, obstacle_motion_tx_);
 }
 
 template <int N>

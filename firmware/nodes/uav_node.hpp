@@ -27,6 +27,7 @@
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 #include "nodes/frame_tx.hpp"
+#include "nodes/sync_gate.hpp"
 #include "nodes/obstacle_book.hpp"
 
 namespace fleet::nodes {
@@ -35,6 +36,7 @@ struct UavNodeConfig {
     std::uint8_t uav_index = 0;
     coverage::CoverageParams coverage;
     std::uint16_t status_period_ticks = 10;
+    MissionBounds mission;  ///< fleet sizes and end tick: frames and SYNCs outside them are rejected
 };
 
 /// Monotonic counters beyond the per-reason frame rejects.
@@ -51,6 +53,7 @@ template <int N>
 class UavNode {
 public:
     static constexpr std::uint8_t kMaxDetectionsPerTick = 2;
+    static constexpr std::uint32_t kHandoffRepeatTicks = 10;  ///< UAV_Handoff's 1 s (DBC)
     static constexpr std::size_t kFilterCount = 8;
 
     /// The port must outlive the node; cpu_clock times the steps (not simulated time).
@@ -63,6 +66,8 @@ public:
     void on_frame(const hal::CanFrame& frame);
 
     const core::RejectCounters& rejects() const { return rejects_; }
+    /// An accepted SYNC ended the mission (SyncGate: fresh, at or after the end tick).
+    bool mission_ended() const { return sync_gate_.ended(); }
     const UavNodeCounters& counters() const { return counters_; }
     const core::StepStats& step_stats() const { return step_stats_; }
     const TxCounters& tx_counters() const { return tx_; }
@@ -77,6 +82,7 @@ private:
     void coverage_step(const can::SimSync& sync);
     void hold_step(const can::SimSync& sync);
     void send_handoff(const can::SimSync& sync);
+    void repeat_handoff(const can::SimSync& sync);
     void send_detections();
     void send_status();
     template <class Msg>
@@ -94,6 +100,7 @@ private:
     ObstacleBook obstacles_;
 
     core::Inbox<can::SimSync> sync_in_;
+    SyncGate sync_gate_;
     core::Inbox<can::UavState> states_in_;
     core::Inbox<can::SimSignalSense> signal_sense_in_;
     core::Inbox<can::SimObstacleSense> obstacle_sense_in_;
@@ -119,6 +126,12 @@ private:
     std::uint32_t tick_ = 0;
     float tick_period_s_ = 0.1f;
     bool handed_off_ = false;
+    // The handoff as first sent: repeated unchanged (a lost frame must not leave a UGV without
+    // its target or an obstacle), the handoff every kHandoffRepeatTicks, one obstacle per tick.
+    bool have_handoff_ = false;
+    can::UavHandoff handoff_;
+    std::uint32_t handoff_tick_ = 0;
+    std::uint8_t repeat_cursor_ = 0;
     can::UavSetpoint command_;  ///< this tick's setpoint, sent last
     bool have_command_ = false;
     coverage::Neighbour heard_[can::UavState::kInstances] = {};

@@ -5,7 +5,15 @@ namespace fleet::nodes {
 using core::CodecStatus;
 
 UgvNode::UgvNode(const UgvNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock)
-    : config_(config), port_(port), cpu_clock_(cpu_clock), planner_(config.planner) {}
+    : config_(config), port_(port), cpu_clock_(cpu_clock), planner_(config.planner),
+      sync_gate_(config.mission.end_tick) {
+    states_in_.limit_instances(config.mission.ugvs);
+    handoff_in_.limit_instances(config.mission.uavs);
+    obstacle_in_.limit_instances(config.mission.uavs);
+    motion_in_.limit_instances(config.mission.uavs);
+    advice_in_.limit_instances(config.mission.ugvs);
+    target_in_.limit_instances(config.mission.ugvs);
+}
 
 void UgvNode::acceptance_filters(std::uint8_t ugv_index, hal::CanFilter* out) {
     // Handoffs name their UGV in the payload: every UAV's is heard. Advice and targets have
@@ -24,7 +32,7 @@ void UgvNode::acceptance_filters(std::uint8_t ugv_index, hal::CanFilter* out) {
 void UgvNode::on_frame(const hal::CanFrame& f) {
     const std::uint8_t self = config_.ugv_index;
     if (sync_in_.owns(f)) {
-        if (sync_in_.offer(f, rejects_) == CodecStatus::Ok) on_sync(sync_in_.latest(0));
+        if (sync_gate_.offer(sync_in_, f, rejects_)) on_sync(sync_in_.latest(0));
     } else if (states_in_.owns(f)) {
         states_in_.offer(f, rejects_);
     } else if (handoff_in_.owns(f)) {
@@ -32,9 +40,11 @@ void UgvNode::on_frame(const hal::CanFrame& f) {
         if (handoff_in_.offer(f, rejects_) != CodecStatus::Ok) return;
         const can::UavHandoff& h = handoff_in_.latest(i);
         if (h.ugv_index != self) return;
+        // The UAV repeats its handoff: the same x* again keeps a correction already adopted.
+        if (has_target_ && h.target_x_m == handoff_x_m_ && h.target_y_m == handoff_y_m_) return;
         has_target_ = true;
-        target_x_m_ = h.target_x_m;
-        target_y_m_ = h.target_y_m;
+        handoff_x_m_ = target_x_m_ = h.target_x_m;
+        handoff_y_m_ = target_y_m_ = h.target_y_m;
     } else if (obstacle_in_.owns(f)) {
         const auto i = static_cast<std::uint8_t>(f.id - can::UavObstacleDet::kBaseId);
         if (obstacle_in_.offer(f, rejects_) != CodecStatus::Ok || !planning_) return;

@@ -22,6 +22,7 @@
 #include "hal/clock.hpp"
 #include "nodes/frame_tx.hpp"
 #include "nodes/obstacle_book.hpp"
+#include "nodes/sync_gate.hpp"
 #include "planner/ugv_planner.hpp"
 
 namespace fleet::nodes {
@@ -29,6 +30,7 @@ namespace fleet::nodes {
 struct UgvNodeConfig {
     std::uint8_t ugv_index = 0;
     planner::PlannerParams planner;
+    MissionBounds mission;  ///< fleet sizes and end tick: frames and SYNCs outside them are rejected
 };
 
 struct UgvNodeCounters {
@@ -57,6 +59,8 @@ public:
     void on_frame(const hal::CanFrame& frame);
 
     const core::RejectCounters& rejects() const { return rejects_; }
+    /// An accepted SYNC ended the mission (SyncGate: fresh, at or after the end tick).
+    bool mission_ended() const { return sync_gate_.ended(); }
     const UgvNodeCounters& counters() const { return counters_; }
     const core::StepStats& step_stats() const { return step_stats_; }
     const TxCounters& tx_counters() const { return tx_; }
@@ -85,6 +89,7 @@ private:
     ObstacleBook obstacles_;
 
     core::Inbox<can::SimSync> sync_in_;
+    SyncGate sync_gate_;
     core::Inbox<can::UgvState> states_in_;
     core::Inbox<can::UavHandoff> handoff_in_;
     core::Inbox<can::UavObstacleDet> obstacle_in_;
@@ -103,6 +108,8 @@ private:
     bool has_target_ = false;
     float target_x_m_ = 0.0f;
     float target_y_m_ = 0.0f;
+    float handoff_x_m_ = 0.0f;  ///< the handoff's x* (target_ may be its correction)
+    float handoff_y_m_ = 0.0f;
     float margin_add_m_ = 0.0f;
     float gamma_scale_ = 1.0f;
     std::uint8_t advice_age_ = 0;  ///< ticks since the last accepted advice

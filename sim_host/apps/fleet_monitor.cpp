@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
         const monitor::FormulaReport& r = node->engine().report(k);
         std::printf("fleet_monitor: %-16s robustness %10.4f %s\n", names[k].c_str(),
                     static_cast<double>(r.rho0_final ? r.rho0 : r.bounds.lo),
-                    node->counters().unknown_since ? "unknown"
+                    node->counters().unknown_since || r.undefined ? "unknown"
                     : r.verdict == monitor::Verdict::Satisfied ? "satisfied"
                     : r.verdict == monitor::Verdict::Violated  ? "violated"
                                                                : "open");

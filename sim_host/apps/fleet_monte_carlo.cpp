@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -184,7 +185,8 @@ std::string cell(const Rate& r) {
 std::string csv_num(double v) { return std::isnan(v) ? "" : fmt("%.6g", v); }
 
 // ---- Running -------------------------------------------------------------------------
-std::vector<Run> run_all(const Scenario& base, int runs, int jobs, bool real_clock) {
+std::vector<Run> run_all(const Scenario& base, int runs, int jobs, bool real_clock,
+                         const hal::loopback::LoopbackFaults& faults = {}) {
     std::vector<Run> out(static_cast<std::size_t>(runs));
     std::atomic<int> next{0};
     auto worker = [&]() {
@@ -193,6 +195,8 @@ std::vector<Run> run_all(const Scenario& base, int runs, int jobs, bool real_clo
             s.seed = static_cast<std::uint32_t>(k + 1);
             InProcessOptions opt;  // no files: results come back in memory
             opt.real_cpu_clock = real_clock;
+            opt.faults = faults;
+            opt.faults.seed = static_cast<std::uint64_t>(s.seed) * 7919u + 1u;  // one fault stream per seed
             InProcessMission m(s, opt);  // constructed and run on this thread: its CPU clock is this thread's
             Run& r = out[static_cast<std::size_t>(k)];
             r.scenario = s.name;
@@ -208,6 +212,36 @@ std::vector<Run> run_all(const Scenario& base, int runs, int jobs, bool real_clo
     for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
     return out;
+}
+
+/// What the injected faults did over a set of runs: injected vs rejected, lost nodes (faults.md).
+void report_faults(const std::vector<Run>& runs, const hal::loopback::LoopbackFaults& faults, const std::string& dir) {
+    std::uint64_t lost = 0, corrupted = 0, duplicated = 0, bad_crc = 0, sequence = 0, missing = 0, nodes_lost = 0;
+    for (const Run& r : runs) {
+        lost += r.result.bus.faults_lost;
+        corrupted += r.result.bus.faults_corrupted;
+        duplicated += r.result.bus.faults_duplicated;
+        bad_crc += r.result.rejected_bad_crc;
+        sequence += r.result.rejected_sequence;
+        missing += r.result.sim.missing_frames;
+        nodes_lost += r.result.sim.nodes_lost_total;
+    }
+    char text[768];
+    std::snprintf(text, sizeof text,
+                  "# Faults injected over %zu runs (loss %.3g, corruption %.3g, duplication %.3g per delivery)\n\n"
+                  "| deliveries lost | corrupted | duplicated | rejected: bad CRC | rejected: alive counter | "
+                  "setpoints missing at the time master | nodes declared lost |\n|---|---|---|---|---|---|---|\n"
+                  "| %llu | %llu | %llu | %llu | %llu | %llu | %llu |\n",
+                  runs.size(), faults.loss, faults.corrupt, faults.duplicate, static_cast<unsigned long long>(lost),
+                  static_cast<unsigned long long>(corrupted), static_cast<unsigned long long>(duplicated),
+                  static_cast<unsigned long long>(bad_crc), static_cast<unsigned long long>(sequence),
+                  static_cast<unsigned long long>(missing), static_cast<unsigned long long>(nodes_lost));
+    std::FILE* f = std::fopen((dir + "/faults.md").c_str(), "w");
+    if (f != nullptr) {
+        std::fputs(text, f);
+        std::fclose(f);
+    }
+    std::printf("%s", text);
 }
 
 template <class F>
@@ -536,10 +570,22 @@ int main(int argc, char** argv) {
     const std::string default_path = args.get("--default", (src + "/sim_host/scenarios/paper_default.json").c_str());
     const std::string dense_path = args.get("--dense", (src + "/sim_host/scenarios/dense_obstacles.json").c_str());
     const bool do1 = only == "both" || only == "table1", do2 = only == "both" || only == "table2";
+    // Fault injection on the loopback bus, per delivery (rates in [0, 1]).
+    hal::loopback::LoopbackFaults faults;
+    faults.loss = std::atof(args.get("--loss", "0").c_str());
+    faults.corrupt = std::atof(args.get("--corrupt", "0").c_str());
+    faults.duplicate = std::atof(args.get("--duplicate", "0").c_str());
+    for (double r : {faults.loss, faults.corrupt, faults.duplicate}) {
+        if (!(r >= 0.0 && r <= 1.0)) {
+            std::fprintf(stderr, "fleet_monte_carlo: --loss/--corrupt/--duplicate must be rates in [0, 1]\n");
+            return 2;
+        }
+    }
     if (out.empty() || runs <= 0 || table2_runs <= 0 || jobs <= 0 || (!do1 && !do2)) {
         std::fprintf(stderr,
                      "usage: fleet_monte_carlo --out DIR [--runs 100] [--table2-runs N (default --runs)] "
-                     "[--only table1|table2] [--jobs N] [--default FILE] [--dense FILE]\n");
+                     "[--only table1|table2] [--jobs N] [--default FILE] [--dense FILE] "
+                     "[--loss R] [--corrupt R] [--duplicate R]\n");
         return 2;
     }
     Scenario def, dense;
@@ -557,17 +603,18 @@ int main(int argc, char** argv) {
     std::vector<Run> table1_runs, baseline, monitored;
     if (do1) {
         // Fixed node clock: Table 1 has no timing row, and its frames stay those of a lockstep run.
-        table1_runs = run_all(def, runs, jobs, false);
+        table1_runs = run_all(def, runs, jobs, false, faults);
         std::printf("fleet_monte_carlo: %d runs of %s in %.1f s on %d threads\n", runs, def.name.c_str(), since(t0),
                     jobs);
+        if (faults.loss > 0 || faults.corrupt > 0 || faults.duplicate > 0) report_faults(table1_runs, faults, out);
     }
     if (do2) {
         const auto t2 = std::chrono::steady_clock::now();
         Scenario base = dense, mon = dense;
         base.monitor_mode = MonitorMode::Baseline;
         mon.monitor_mode = MonitorMode::Monitored;
-        baseline = run_all(base, table2_runs, jobs, true);
-        monitored = run_all(mon, table2_runs, jobs, true);
+        baseline = run_all(base, table2_runs, jobs, true, faults);
+        monitored = run_all(mon, table2_runs, jobs, true, faults);
         std::printf("fleet_monte_carlo: %d + %d runs of %s in %.1f s on %d threads\n", table2_runs, table2_runs,
                     dense.name.c_str(), since(t2), jobs);
     }

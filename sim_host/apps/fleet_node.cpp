@@ -17,13 +17,6 @@
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 
-namespace {
-bool is_final_sync(const hal::CanFrame& f) {
-    fleet::can::SimSync s;
-    std::uint8_t inst = 0;
-    return fleet::can::decode(f, s, inst) == fleet::can::CodecStatus::Ok && s.phase == 2;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
     using namespace fleet;
@@ -78,7 +71,7 @@ int main(int argc, char** argv) {
             if (uav) uav->on_frame(f);
             if (ugv) ugv->on_frame(f);
         });
-        ended = is_final_sync(f);
+        ended = uav ? uav->mission_ended() : ugv->mission_ended();  // only a fresh, accepted SYNC ends it
     }
     if (!loop.finish()) return 2;
     const core::StepStats& stats = uav ? uav->step_stats() : ugv->step_stats();

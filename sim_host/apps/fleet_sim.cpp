@@ -1,4 +1,5 @@
 // fleet_sim --scenario FILE --out DIR [--iface vcan0] [--spec FILE | --no-monitor] [--realtime]
+// fleet_sim --check --scenario FILE [--spec FILE]: exit 0 if the mission can run, 2 with the reason
 // The simulator as its own process on a SocketCAN bus: time master with the node
 // processes (fleet_node), traces into DIR (the bus log is candump's). Lockstep (default):
 // each tick waits for every live node's frames. --realtime: ticks are paced to the wall
@@ -16,6 +17,7 @@
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "lockstep/sim_core.hpp"
+#include "scenario/mission_check.hpp"
 #include "scenario/mission_spec.hpp"
 #include "scenario/scenario_summary.hpp"
 
@@ -23,16 +25,20 @@ int main(int argc, char** argv) {
     using namespace fleet::sim;
     const CliArgs args(argc, argv);
     const std::string scenario_path = args.get("--scenario"), out_dir = args.get("--out");
-    if (scenario_path.empty() || out_dir.empty()) {
-        std::fprintf(stderr, "usage: fleet_sim --scenario FILE --out DIR [--iface vcan0]\n");
+    const bool check_only = args.has("--check");
+    if (scenario_path.empty() || (out_dir.empty() && !check_only)) {
+        std::fprintf(stderr, "usage: fleet_sim --scenario FILE --out DIR [--iface vcan0] | --check --scenario FILE\n");
         return 2;
     }
     Scenario s;
     std::string error;
-    if (!load_scenario(scenario_path, s, error)) {
+    const std::string spec_check =
+        args.has("--no-monitor") ? "" : args.get("--spec", (std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl").c_str());
+    if (!load_scenario(scenario_path, s, error) || !check_mission(s, scenario_path, spec_check, error)) {
         std::fprintf(stderr, "fleet_sim: %s\n", error.c_str());
         return 2;
     }
+    if (check_only) return 0;
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
@@ -65,7 +71,8 @@ int main(int argc, char** argv) {
     const hal::TimeNs period = static_cast<hal::TimeNs>(s.tick_period_ms) * hal::kNsPerMs;
     const hal::TimeNs start = clock.now_ns();
     hal::CanFrame f;
-    for (int tick = 0; tick < ticks && !fleet::sim::stop_requested(); ++tick) {
+    int ticks_run = 0;
+    for (int tick = 0; tick < ticks && !fleet::sim::stop_requested(); ++tick, ++ticks_run) {
         core.send_inputs(tick);  // one socket: vcan delivers them before the SYNC below
         core.send_sync(tick);
         // Lockstep: until every answer is in (or the node timeout); real time: until the
@@ -87,11 +94,14 @@ int main(int argc, char** argv) {
     // The monitor's final report answers the last SYNC.
     const hal::TimeNs end = clock.now_ns() + 1000 * hal::kNsPerMs;
     while (!fleet::sim::stop_requested() && port.receive_until(f, end) == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
+    if (fleet::sim::stop_requested()) core.report_interrupted();
     traces.flush();
     const SimCounters& c = core.counters();
-    std::printf("fleet_sim: %d ticks (%s), %llu frames sent, %llu missing, %llu late, %u nodes lost, %u rejected frames\n",
-                ticks, realtime ? "real time" : "lockstep", static_cast<unsigned long long>(c.frames_sent),
+    std::printf("fleet_sim: %d of %d ticks (%s), %llu frames sent, %llu missing, %llu late, %u nodes lost, %u rejected frames\n",
+                ticks_run, ticks, realtime ? "real time" : "lockstep", static_cast<unsigned long long>(c.frames_sent),
                 static_cast<unsigned long long>(c.missing_frames), static_cast<unsigned long long>(c.late_frames),
                 c.nodes_lost_total, core.rejects().total());
-    return fleet::sim::stop_requested() ? 130 : 0;
+    if (fleet::sim::stop_requested()) return 130;
+    // A degraded run (a node declared lost) is not a clean one: exit 4, the outputs are complete.
+    return c.nodes_lost_total > 0 ? 4 : 0;
 }

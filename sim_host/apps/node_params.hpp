@@ -10,9 +10,19 @@
 
 namespace fleet::sim {
 
+/// Fleet sizes and the SYNC tick that ends the mission (SimCore: t_f's tick + 1).
+inline nodes::MissionBounds mission_bounds(const Scenario& s) {
+    nodes::MissionBounds m;
+    m.uavs = static_cast<std::uint8_t>(s.uavs);
+    m.ugvs = static_cast<std::uint8_t>(s.ugvs);
+    m.end_tick = static_cast<std::uint32_t>(s.ticks_to_tf() + 1);
+    return m;
+}
+
 inline nodes::UavNodeConfig uav_config(const Scenario& s, int index) {
     nodes::UavNodeConfig c;
     c.uav_index = static_cast<std::uint8_t>(index);
+    c.mission = mission_bounds(s);
     c.coverage = s.coverage;
     return c;
 }
@@ -27,6 +37,7 @@ inline nodes::UgvNodeConfig ugv_config(const Scenario& s, int index) {
     nodes::UgvNodeConfig c;
     c.ugv_index = static_cast<std::uint8_t>(index);
     c.planner = planner_params(s);
+    c.mission = mission_bounds(s);
     return c;
 }
 
@@ -64,6 +75,7 @@ inline nodes::MonitorNodeConfig monitor_config(const Scenario& s) {
     c.target_clearance_m = static_cast<float>(s.target_clearance_m);
     c.reach_epsilon_m = static_cast<float>(s.epsilon_m);
     c.t_f_s = static_cast<float>(s.t_f_s);
+    c.end_tick = mission_bounds(s).end_tick;
     return c;
 }
 

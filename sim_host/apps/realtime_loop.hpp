@@ -9,6 +9,7 @@
 #include <string>
 
 #include "apps/cli_args.hpp"
+#include "apps/process_control.hpp"
 #include "apps/realtime.hpp"
 #include "apps/step_timing.hpp"
 #include "hal/can_port.hpp"
@@ -19,6 +20,8 @@ namespace fleet::sim {
 
 class NodeLoop {
 public:
+    static constexpr hal::TimeNs kStopSliceNs = 200 * hal::kNsPerMs;
+
     NodeLoop(const CliArgs& args, const Scenario& s, const char* role, long index, const hal::Clock& clock)
         : role_(role), index_(index), clock_(clock),
           period_ns_(static_cast<hal::TimeNs>(s.tick_period_ms) * hal::kNsPerMs),
@@ -34,7 +37,16 @@ public:
         const hal::TimeNs now = clock_.now_ns();
         const hal::TimeNs idle_deadline = now + 60 * hal::kNsPerS;
         const bool timer = realtime_ && released_ && next_release_ns_ < idle_deadline;
-        const hal::CanStatus st = port.receive_until(f, timer ? next_release_ns_ : idle_deadline);
+        const hal::TimeNs until = timer ? next_release_ns_ : idle_deadline;
+        // Waited for in slices: a stop signal that lands just before the wait starts (the
+        // flag is set, no EINTR) ends the wait within one slice, not at the deadline.
+        hal::CanStatus st = hal::CanStatus::Timeout;
+        for (hal::TimeNs t = clock_.now_ns(); !stop_requested(); t = clock_.now_ns()) {
+            const hal::TimeNs slice_end = t + kStopSliceNs < until ? t + kStopSliceNs : until;
+            st = port.receive_until(f, slice_end);
+            if (st != hal::CanStatus::Timeout || slice_end >= until) break;
+        }
+        if (stop_requested() && st == hal::CanStatus::Timeout) return hal::CanStatus::Empty;
         if (st != hal::CanStatus::Timeout) return st;
         if (timer) {
             ++late_releases_;

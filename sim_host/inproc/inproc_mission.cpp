@@ -40,8 +40,12 @@ InProcessMission::InProcessMission(const Scenario& scenario, const InProcessOpti
     cfg.pending_capacity = 4096;
     cfg.tx_queue_limit = 4096;
     cfg.rx_fifo_capacity = 1024;
+    cfg.faults = options.faults;
     bus_ = std::make_unique<hal::loopback::LoopbackBus>(clock_, cfg);
     sim_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);
+    intruder_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);
+    const hal::CanFilter deaf{0x1FFFFFFFu, 0x1FFFFFFFu, true};  // hears nothing: it only sends
+    intruder_port_->set_filters(&deaf, 1);
     for (int i = 0; i < scenario.uavs; ++i) {
         uav_ports_.push_back(std::make_unique<hal::loopback::LoopbackPort>(*bus_));
         hal::CanFilter f[nodes::UavNode<100>::kFilterCount];
@@ -153,6 +157,9 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
         clock_.advance_by(kStageNs);
         bus_->process();
         core_->send_sync(tick);
+        for (const auto& [at, frame] : options_.inject) {
+            if (at == tick) intruder_port_->send(frame);
+        }
         clock_.advance_by(kStageNs);
         thread_cpu_clock_.set_running(core_->phase(tick) == 1);  // only planning ticks are timed
         deliver_to_nodes(tick);
@@ -168,6 +175,15 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
     while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
     if (traces_) traces_->flush();
     result.sim = core_->counters();
+    result.bus = bus_->stats();
+    const auto add_rejects = [&result](const core::RejectCounters& r) {
+        result.rejected_bad_crc += r.count(core::CodecStatus::BadCrc);
+        result.rejected_sequence += r.count(core::CodecStatus::Repeated) + r.count(core::CodecStatus::Skipped);
+    };
+    for (const auto& n : uavs_) add_rejects(n->rejects());
+    for (const auto& n : ugvs_) add_rejects(n->rejects());
+    if (monitor_) add_rejects(monitor_->rejects());
+    add_rejects(core_->rejects());
     double sum = 0;
     std::uint64_t n = 0;
     for (const auto& u : ugvs_) {

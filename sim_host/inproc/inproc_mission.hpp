@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hal/loopback/loopback_bus.hpp"
@@ -27,6 +28,11 @@ struct InProcessOptions {
     bool bus_log = true;
     int kill_uav_at_tick = -1;  ///< fault injection: that UAV node stops answering (index kill_uav)
     int kill_uav = 0;
+    /// Fault injection: frames another sender puts on the bus at a tick (after its SYNC), e.g.
+    /// a replayed or forged frame. Their effect is what the reliability tests check.
+    std::vector<std::pair<int, hal::CanFrame>> inject;
+    /// Fault injection on every delivery of the loopback bus (seeded: runs stay deterministic).
+    hal::loopback::LoopbackFaults faults;
     std::string spec_path = std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl";  ///< empty: no monitor
     /// Time the nodes' steps (Monte Carlo timing): UGV and monitor nodes with the thread's CPU
     /// clock (ThreadCpuClock), UAV nodes with CLOCK_MONOTONIC. Off by default: step times go
@@ -46,6 +52,9 @@ constexpr double kSlackActive = 1e-6;
 
 struct MissionResult {
     SimCounters sim;
+    hal::loopback::LoopbackBus::Stats bus;  ///< incl. the faults injected
+    std::uint64_t rejected_bad_crc = 0;     ///< frames every node and the simulator refused as corrupted
+    std::uint64_t rejected_sequence = 0;    ///< ... as repeated or skipped alive counters (loss, duplicates)
     double wall_s = 0;
     int ticks = 0;
     std::vector<FormulaOutcome> formulas;  ///< the monitor's final report
@@ -105,6 +114,7 @@ private:
     const hal::Clock* uav_clock_ = &fixed_clock_;
     std::unique_ptr<hal::loopback::LoopbackBus> bus_;
     std::unique_ptr<hal::loopback::LoopbackPort> sim_port_;
+    std::unique_ptr<hal::loopback::LoopbackPort> intruder_port_;  ///< sends options.inject
     std::vector<std::unique_ptr<hal::loopback::LoopbackPort>> uav_ports_, ugv_ports_;
     std::vector<std::unique_ptr<nodes::UavNode<100>>> uavs_;
     std::vector<std::unique_ptr<nodes::UgvNode>> ugvs_;

@@ -42,7 +42,19 @@ SimCore::SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* trac
       ugv_target_x_(static_cast<std::size_t>(scenario.ugvs), 0.0),
       ugv_target_y_(static_cast<std::size_t>(scenario.ugvs), 0.0),
       ugv_handoff_x_(static_cast<std::size_t>(scenario.ugvs), 0.0),
-      ugv_handoff_y_(static_cast<std::size_t>(scenario.ugvs), 0.0) {}
+      ugv_handoff_y_(static_cast<std::size_t>(scenario.ugvs), 0.0) {
+    // Frames from vehicles the mission does not have are forged (UnknownSender, counted).
+    const auto uavs = static_cast<std::uint8_t>(scenario.uavs), ugvs = static_cast<std::uint8_t>(scenario.ugvs);
+    uav_setpoint_in_.limit_instances(uavs);
+    centroid_in_.limit_instances(uavs);
+    handoff_in_.limit_instances(uavs);
+    ugv_setpoint_in_.limit_instances(ugvs);
+    ugv_status_in_.limit_instances(ugvs);
+    advice_in_.limit_instances(ugvs);
+    target_in_.limit_instances(ugvs);
+    robustness_in_.limit_instances(0);  // until expect_monitor() names the formulas
+    members_in_.limit_instances(0);
+}
 
 std::uint8_t SimCore::phase(int tick) const {
     if (tick < scenario_.ticks_to_tc()) return 0;
@@ -147,7 +159,9 @@ void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
         const auto i = static_cast<std::uint8_t>(f.id - can::UavHandoff::kBaseId);
         if (handoff_in_.offer(f, rejects_) != CodecStatus::Ok) return;
         const can::UavHandoff& h = handoff_in_.latest(i);
-        if (h.ugv_index < scenario_.ugvs) {
+        const bool repeated = h.ugv_index < scenario_.ugvs && ugv_has_target_[h.ugv_index] &&
+                              h.target_x_m == ugv_handoff_x_[h.ugv_index] && h.target_y_m == ugv_handoff_y_[h.ugv_index];
+        if (h.ugv_index < scenario_.ugvs && !repeated) {  // a repeated handoff keeps a correction
             ugv_has_target_[h.ugv_index] = true;
             ugv_handoff_x_[h.ugv_index] = ugv_target_x_[h.ugv_index] = h.target_x_m;
             ugv_handoff_y_[h.ugv_index] = ugv_target_y_[h.ugv_index] = h.target_y_m;
@@ -195,6 +209,8 @@ void SimCore::record_monitor_frame(const hal::CanFrame& f) {
         const std::uint32_t b = f.id - can::MonTarget::kBaseId;
         if (target_in_.offer(f, rejects_) != CodecStatus::Ok || b >= ugv_target_x_.size()) return;
         const can::MonTarget& m = target_in_.latest(static_cast<std::uint8_t>(b));
+        // The monitor repeats a correction once per second: only a new target is a correction.
+        if (m.target_x_m == ugv_target_x_[b] && m.target_y_m == ugv_target_y_[b]) return;
         ++counters_.target_corrections;
         static const char* const kReason[] = {"none", "inside_obstacle", "inside_margin", "moving_track"};
         if (traces_ != nullptr) {
@@ -204,10 +220,23 @@ void SimCore::record_monitor_frame(const hal::CanFrame& f) {
         ugv_target_x_[b] = m.target_x_m;
         ugv_target_y_[b] = m.target_y_m;
     } else {
-        if (verdict_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
+        // A formula the spec does not have is forged: refused before it touches the sequence.
+        const auto known = [this](const can::MonVerdict& v) {
+            return v.formula < formula_names_.size() ? CodecStatus::Ok : CodecStatus::UnknownSender;
+        };
+        if (verdict_in_.offer(f, rejects_, known) != CodecStatus::Ok || traces_ == nullptr) return;
         const can::MonVerdict& m = verdict_in_.latest(0);
         traces_->report(name(m.formula), unbounded(m.robustness_m), verdict_name(m.verdict),
                         m.agent == 63 ? -1 : m.agent, m.decided_at_s);
+    }
+}
+
+void SimCore::report_interrupted() {
+    if (traces_ == nullptr || verdict_in_.has(0)) return;  // the monitor's own report came
+    for (std::size_t k = 0; k < formula_names_.size() && k < can::MonRobustness::kInstances; ++k) {
+        const auto f = static_cast<std::uint8_t>(k);
+        const double rho = robustness_in_.has(f) ? unbounded(robustness_in_.latest(f).rob_lower_m) : -INFINITY;
+        traces_->report(formula_names_[k].c_str(), rho, "unknown", -1, NAN);
     }
 }
 

@@ -49,8 +49,15 @@ public:
     void expect_monitor(const std::vector<std::string>& formula_names) {
         formula_names_ = formula_names;
         monitor_present_ = true;
+        // Frames of formulas the spec does not have are forged: rejected, never a report row.
+        const auto n = static_cast<std::uint8_t>(formula_names.size() < 255 ? formula_names.size() : 255);
+        robustness_in_.limit_instances(n);
+        members_in_.limit_instances(n);
     }
     bool monitor_lost() const { return monitor_missed_ >= kDeadAfterMisses; }
+    /// A run stopped before the monitor's final report (Ctrl-C): report.csv gets one row per
+    /// formula with the last published lower bound and verdict "unknown", so it is complete.
+    void report_interrupted();
 
     /// Coverage [0, t_c), planning [t_c, t_f], then one SYNC that says "ended".
     int ticks_total() const { return scenario_.ticks_to_tf() + 2; }

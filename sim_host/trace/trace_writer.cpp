@@ -1,5 +1,7 @@
 #include "trace/trace_writer.hpp"
 
+#include <cmath>
+
 #include <cerrno>
 #include <cstring>
 
@@ -63,7 +65,11 @@ void TraceWriter::correction(double t_s, int ugv, double original_x, double orig
 
 void TraceWriter::report(const char* formula, double robustness, const char* verdict, int agent,
                          double decided_at_s) {
-    std::fprintf(report_, "%s,%.6g,%s,%d,%.2f\n", formula, robustness, verdict, agent, decided_at_s);
+    if (std::isfinite(decided_at_s)) {
+        std::fprintf(report_, "%s,%.6g,%s,%d,%.2f\n", formula, robustness, verdict, agent, decided_at_s);
+    } else {  // undecided: an empty field (tools/plots/README.md)
+        std::fprintf(report_, "%s,%.6g,%s,%d,\n", formula, robustness, verdict, agent);
+    }
 }
 
 void TraceWriter::flush() {

@@ -47,13 +47,17 @@ TEST(Inbox, StoresLatestByVehicleIndex) {
 TEST(Inbox, RepeatedAndSkippedCountersAreRejectedAndCounted) {
     CHECK(CodecStatus::Ok == inbox.offer(state_frame(0, 1.0f, 1.0f, 4), rejects));
     CHECK(CodecStatus::Repeated == inbox.offer(state_frame(0, 2.0f, 2.0f, 4), rejects));
-    CHECK(CodecStatus::Skipped == inbox.offer(state_frame(0, 3.0f, 3.0f, 7), rejects));
-    DOUBLES_EQUAL(1.0, inbox.latest(0).pos_x_m, 0.001);  // rejected frames never change state
-    CHECK(CodecStatus::Ok == inbox.offer(state_frame(0, 4.0f, 4.0f, 8), rejects));
+    // Up to kMaxLostInARow lost frames: the next one is fresh and taken, the loss counted.
+    static_assert(fleet::core::Inbox<fleet::can::UavState>::kMaxLostInARow == 2, "the counters below assume 2");
+    CHECK(CodecStatus::Ok == inbox.offer(state_frame(0, 3.0f, 3.0f, 7), rejects));
+    // More in a row: rejected (the sender's sequence is lost), then re-synchronised.
+    CHECK(CodecStatus::Skipped == inbox.offer(state_frame(0, 5.0f, 5.0f, 11), rejects));
+    DOUBLES_EQUAL(3.0, inbox.latest(0).pos_x_m, 0.001);  // rejected frames never change state
+    CHECK(CodecStatus::Ok == inbox.offer(state_frame(0, 4.0f, 4.0f, 12), rejects));
     LONGS_EQUAL(1, rejects.count(CodecStatus::Repeated));
     LONGS_EQUAL(1, rejects.count(CodecStatus::Skipped));
     LONGS_EQUAL(2, rejects.total());
-    LONGS_EQUAL(2, inbox.lost_frames(0));
+    LONGS_EQUAL(2 + 3, inbox.lost_frames(0));
 }
 
 TEST(Inbox, CorruptedFrameRejectedWithDiagnostic) {

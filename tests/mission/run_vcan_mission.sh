@@ -58,7 +58,7 @@ node-killed)
     "$root/tools/mission_on_bus" "$bin" "$scenario" "$work/vcan" vcan0 --kill-uav 1 --at-s 3 > "$work/sim.out" 2>&1
     rc=$?
     cat "$work/sim.out"
-    [ $rc -eq 0 ] || { echo "FAIL: the run did not end cleanly ($rc)"; exit 1; }
+    [ $rc -eq 4 ] || { echo "FAIL: the run did not end as degraded (exit 4), got $rc"; exit 1; }
     grep -q "1 nodes lost" "$work/sim.out" || { echo "FAIL: the lost node was not reported"; exit 1; }
     grep -q "^phi2,.*,unknown," "$work/vcan/report.csv" || { echo "FAIL: phi2 not reported unknown"; cat "$work/vcan/report.csv"; exit 1; }
     for f in uav_trace.csv ugv_trace.csv robustness.csv report.csv bus.log scenario.json; do

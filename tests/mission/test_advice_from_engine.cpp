@@ -12,27 +12,17 @@
 #include <vector>
 
 #include "inproc/inproc_mission.hpp"
+#include "mission_files.hpp"
 #include "scenario/scenario.hpp"
 
 // CppUTest last: its leak-detection macros redefine new.
 #include "CppUTest/TestHarness.h"
 
 using namespace fleet::sim;
+using fleet::test::fresh_dir;
+using fleet::test::slurp;
 
 namespace {
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::string fresh_dir(const std::string& tag) {
-    const std::string dir = std::string(FLEET_TEST_OUT_DIR) + "/" + tag;
-    std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
-    return dir;
-}
 
 /// Runs dense_obstacles (seed 18: a target inside an obstacle) with `spec_text`; returns its folder.
 std::string run_with_spec(const std::string& tag, const std::string& spec_text) {

@@ -9,21 +9,17 @@
 #include <vector>
 
 #include "inproc/inproc_mission.hpp"
+#include "mission_files.hpp"
 #include "scenario/scenario.hpp"
 
 // CppUTest last: its leak-detection macros redefine new.
 #include "CppUTest/TestHarness.h"
 
 using namespace fleet::sim;
+using fleet::test::fresh_dir;
+using fleet::test::slurp;
 
 namespace {
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 Scenario load(const char* name) {
     Scenario s;
@@ -31,12 +27,6 @@ Scenario load(const char* name) {
     const std::string path = std::string(FLEET_SCENARIO_DIR) + "/" + name;
     CHECK_TEXT(load_scenario(path, s, error), error.c_str());
     return s;
-}
-
-std::string fresh_dir(const char* tag) {
-    const std::string dir = std::string(FLEET_TEST_OUT_DIR) + "/" + tag;
-    std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
-    return dir;
 }
 
 /// Last row per UGV of ugv_trace.csv: x, y, target x, target y, flags.

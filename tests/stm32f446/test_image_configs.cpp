@@ -45,6 +45,11 @@ void check_planner(const fleet::planner::PlannerParams& a, const fleet::planner:
     CHECK_EQUAL(a.inter_ugv_gamma, b.inter_ugv_gamma);
     CHECK_EQUAL(a.reach_target_in_obstacle, b.reach_target_in_obstacle);
 }
+void check_mission(const fleet::nodes::MissionBounds& a, const fleet::nodes::MissionBounds& b) {
+    UNSIGNED_LONGS_EQUAL(a.uavs, b.uavs);
+    UNSIGNED_LONGS_EQUAL(a.ugvs, b.ugvs);
+    UNSIGNED_LONGS_EQUAL(a.end_tick, b.end_tick);
+}
 }  // namespace
 
 TEST_GROUP(ImageConfigs){};
@@ -64,6 +69,7 @@ TEST(ImageConfigs, UavConfigsEqualTheHostOnes) {
         UNSIGNED_LONGS_EQUAL(host.uav_index, image.uav_index);
         UNSIGNED_LONGS_EQUAL(host.status_period_ticks, image.status_period_ticks);
         check_coverage(host.coverage, image.coverage);
+        check_mission(host.mission, image.mission);
     }
     CHECK_TRUE(fleet::coverage::params_valid(fleet::image::coverage_params()));
 }
@@ -75,6 +81,7 @@ TEST(ImageConfigs, UgvConfigsEqualTheHostOnes) {
         const fleet::nodes::UgvNodeConfig image = fleet::image::ugv_config(static_cast<std::uint8_t>(i));
         UNSIGNED_LONGS_EQUAL(host.ugv_index, image.ugv_index);
         check_planner(host.planner, image.planner);
+        check_mission(host.mission, image.mission);
     }
     CHECK_TRUE(fleet::planner::params_valid(fleet::image::planner_params()));
 }
@@ -115,4 +122,5 @@ TEST(ImageConfigs, MonitorConfigEqualsTheHostOne) {
     CHECK_EQUAL(host.target_clearance_m, image.target_clearance_m);
     CHECK_EQUAL(host.reach_epsilon_m, image.reach_epsilon_m);
     CHECK_EQUAL(host.t_f_s, image.t_f_s);
+    UNSIGNED_LONGS_EQUAL(host.end_tick, image.end_tick);
 }

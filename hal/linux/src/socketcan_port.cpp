@@ -256,7 +256,8 @@ CanStatus SocketCanPort::receive_until(CanFrame& out, TimeNs deadline_ns) {
         const int rc = ::ppoll(&p, 1, &timeout, nullptr);
         if (rc < 0) {
             const int err = errno;
-            if (err == EINTR) continue;
+            // A signal (Ctrl-C, TERM): return, so the caller sees its stop flag at once.
+            if (err == EINTR) return CanStatus::Empty;
             return io_error("ppoll", err);
         }
         if (rc > 0 && (p.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0) {

@@ -9,7 +9,8 @@ LoopbackBus::LoopbackBus(const hal::Clock& clock, const LoopbackBusConfig& confi
       config_(config),
       ports_(config.max_ports, nullptr),
       port_pending_(config.max_ports, 0),
-      pending_(config.pending_capacity) {}
+      pending_(config.pending_capacity),
+      rng_state_(config.faults.seed) {}
 
 LoopbackBus::~LoopbackBus() {
     for (LoopbackPort* port : ports_) {
@@ -122,12 +123,40 @@ void LoopbackBus::process_until(TimeNs t_ns) {
     }
 }
 
+double LoopbackBus::uniform() {
+    std::uint64_t z = (rng_state_ += 0x9E3779B97F4A7C15ull);  // splitmix64
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
 void LoopbackBus::deliver(const Pending& p, TimeNs delivered_ns) {
+    const LoopbackFaults& fx = config_.faults;
+    const bool faulty = fx.loss > 0.0 || fx.corrupt > 0.0 || fx.duplicate > 0.0;
     for (std::size_t i = 0; i < ports_.size(); ++i) {
         LoopbackPort* port = ports_[i];
         if (port == nullptr) continue;
         if (i == p.sender && !port->receive_own_) continue;
-        port->deliver(p.frame, delivered_ns);
+        if (!faulty || !port->accepts(p.frame)) {
+            port->deliver(p.frame, delivered_ns);
+            continue;
+        }
+        if (uniform() < fx.loss) {
+            ++stats_.faults_lost;
+            continue;
+        }
+        CanFrame f = p.frame;
+        if (f.dlc > 0 && uniform() < fx.corrupt) {
+            const auto bit = static_cast<unsigned>(uniform() * 8.0 * f.dlc);
+            f.data[bit / 8u] = static_cast<std::uint8_t>(f.data[bit / 8u] ^ (1u << (bit % 8u)));
+            ++stats_.faults_corrupted;
+        }
+        port->deliver(f, delivered_ns);
+        if (uniform() < fx.duplicate) {
+            ++stats_.faults_duplicated;
+            port->deliver(f, delivered_ns);
+        }
     }
 }
 

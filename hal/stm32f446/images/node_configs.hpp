@@ -84,9 +84,19 @@ inline planner::PlannerParams planner_params() {
     return p;
 }
 
+/// As sim_host/apps/node_params.hpp mission_bounds(): fleet sizes, the SYNC tick ending the mission.
+inline nodes::MissionBounds mission_bounds() {
+    nodes::MissionBounds m;
+    m.uavs = static_cast<std::uint8_t>(kUavs);
+    m.ugvs = static_cast<std::uint8_t>(kUgvs);
+    m.end_tick = static_cast<std::uint32_t>(static_cast<int>(scenario::k_t_f_s * 1000.0 / scenario::k_tick_period_ms + 0.5) + 1);
+    return m;
+}
+
 inline nodes::UavNodeConfig uav_config(std::uint8_t index) {
     nodes::UavNodeConfig c;
     c.uav_index = index;
+    c.mission = mission_bounds();
     c.coverage = coverage_params();
     return c;
 }
@@ -95,6 +105,7 @@ inline nodes::UgvNodeConfig ugv_config(std::uint8_t index) {
     nodes::UgvNodeConfig c;
     c.ugv_index = index;
     c.planner = planner_params();
+    c.mission = mission_bounds();
     return c;
 }
 
@@ -132,6 +143,7 @@ inline nodes::MonitorNodeConfig monitor_config() {
     detail::apply(c.target_clearance_m, scenario::k_monitor_target_clearance_m);
     c.reach_epsilon_m = static_cast<float>(scenario::k_epsilon_m);
     c.t_f_s = static_cast<float>(scenario::k_t_f_s);
+    c.end_tick = mission_bounds().end_tick;
     return c;
 }
 

@@ -16,6 +16,16 @@ namespace hal::loopback {
 
 class LoopbackPort;
 
+/// Seeded fault injection on delivery, per receiving port (a frame a port's filters take):
+/// lost, one bit flipped in the payload (the E2E CRC must catch it), or delivered twice.
+/// Rates in [0, 1]; all 0 = a perfect bus (no random draws, runs unchanged).
+struct LoopbackFaults {
+    double loss = 0.0;
+    double corrupt = 0.0;
+    double duplicate = 0.0;
+    std::uint64_t seed = 1;
+};
+
 /// Sizes and timing of a LoopbackBus; fixed for the bus's lifetime.
 struct LoopbackBusConfig {
     std::uint32_t bit_rate_bps = 0;        ///< 0 = ideal bus: frames take no time
@@ -23,6 +33,7 @@ struct LoopbackBusConfig {
     std::size_t pending_capacity = 1024;   ///< frames awaiting/under transmission, all ports
     std::size_t tx_queue_limit = 1024;     ///< pending frames per port (its "txqueuelen")
     std::size_t rx_fifo_capacity = 512;    ///< RX FIFO depth of every port
+    LoopbackFaults faults;
 };
 
 class LoopbackBus {
@@ -31,6 +42,9 @@ public:
         std::uint64_t frames_delivered = 0;  ///< frames that completed transmission
         TimeNs busy_ns = 0;                  ///< sum of frame times; load = busy_ns / elapsed
         TimeNs last_delivery_ns = 0;         ///< end of the last completed frame
+        std::uint64_t faults_lost = 0;       ///< deliveries dropped by LoopbackFaults
+        std::uint64_t faults_corrupted = 0;  ///< deliveries with a flipped payload bit
+        std::uint64_t faults_duplicated = 0; ///< deliveries made twice
     };
 
     /// Allocates the port table and pending pool once (sizes from config);
@@ -86,6 +100,7 @@ private:
     void process_until(TimeNs t_ns);
     void deliver(const Pending& p, TimeNs delivered_ns);
     void remove_pending(std::size_t index);
+    double uniform();  ///< [0, 1) from the faults' seeded splitmix64 stream
 
     const hal::Clock& clock_;
     LoopbackBusConfig config_;
@@ -95,6 +110,7 @@ private:
     std::size_t pending_count_ = 0;
     TimeNs bus_free_ns_ = 0;                 ///< end of the last transmission
     std::uint64_t next_seq_ = 0;
+    std::uint64_t rng_state_ = 0;
     Stats stats_;
 };
 

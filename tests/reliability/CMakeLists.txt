@@ -1,0 +1,19 @@
+# Reliability: freshness and sender checks, forged and replayed frames over a whole mission.
+fleet_add_cpputest(test_sync_gate LABEL reliability SOURCES test_sync_gate.cpp LIBS fleet_firmware)
+fleet_add_cpputest(test_forged_frames LABEL reliability
+    SOURCES test_forged_frames.cpp
+    LIBS fleet_sim_core)
+target_include_directories(test_forged_frames PRIVATE ${PROJECT_SOURCE_DIR}/tests/mission)
+target_compile_definitions(test_forged_frames PRIVATE
+    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+fleet_add_cpputest(test_nan_robustness LABEL reliability SOURCES test_nan_robustness.cpp LIBS fleet_firmware)
+
+# Ctrl-C at random moments of a vcan run (inside User-Mode Linux where the kernel lacks vcan):
+# every output complete each time. Three runs in CI; RUNS=20 for the full check.
+if(FLEET_VCAN_TESTS)
+    add_test(NAME reliability_vcan_sigint
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_sigint.sh $<TARGET_FILE_DIR:fleet_sim>
+            ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/sigint 3 7)
+    set_tests_properties(reliability_vcan_sigint PROPERTIES LABELS "reliability;vcan;release" TIMEOUT 900)
+endif()
