@@ -183,19 +183,21 @@ void UavNode<N>::send_handoff(const can::SimSync& sync) {
     handoff_ = h;
     have_handoff_ = true;
     handoff_tick_ = sync.tick;
-    for (std::uint8_t k = 0; k < obstacles_.count(); ++k) {
-        const Obstacle& o = obstacles_[k];
-        can::UavObstacleDet d;
-        d.obstacle_index = o.index;
-        ObstacleBook::position_at(o, sync.tick, tick_period_s_, d.pos_x_m, d.pos_y_m);
-        d.radius_m = o.radius_m;
-        send(d, obstacle_det_tx_);
-        can::UavObstacleMotion mo;
-        mo.obstacle_index = o.index;
-        mo.vel_x_mps = o.vel_x_mps;
-        mo.vel_y_mps = o.vel_y_mps;
-        send(mo, obstacle_motion_tx_);
-    }
+    for (std::uint8_t k = 0; k < obstacles_.count(); ++k) send_obstacle(obstacles_[k], sync.tick);
+}
+
+template <int N>
+void UavNode<N>::send_obstacle(const Obstacle& o, std::uint32_t tick) {
+    can::UavObstacleDet d;
+    d.obstacle_index = o.index;
+    ObstacleBook::position_at(o, tick, tick_period_s_, d.pos_x_m, d.pos_y_m);
+    d.radius_m = o.radius_m;
+    send(d, obstacle_det_tx_);
+    can::UavObstacleMotion mo;
+    mo.obstacle_index = o.index;
+    mo.vel_x_mps = o.vel_x_mps;
+    mo.vel_y_mps = o.vel_y_mps;
+    send(mo, obstacle_motion_tx_);
 }
 
 template <int N>
@@ -205,17 +207,7 @@ void UavNode<N>::repeat_handoff(const can::SimSync& sync) {
     if (obstacles_.count() == 0) return;
     // One obstacle of the list per tick: each ID stays within its DBC minimum inter-arrival.
     if (repeat_cursor_ >= obstacles_.count()) repeat_cursor_ = 0;
-    const Obstacle& o = obstacles_[repeat_cursor_++];
-    can::UavObstacleDet d;
-    d.obstacle_index = o.index;
-    ObstacleBook::position_at(o, sync.tick, tick_period_s_, d.pos_x_m, d.pos_y_m);
-    d.radius_m = o.radius_m;
-    send(d, obstacle_det_tx_);
-    can::UavObstacleMotion mo;
-    mo.obstacle_index = o.index;
-    mo.vel_x_mps = o.vel_x_mps;
-    mo.vel_y_mps = o.vel_y_mps;
-    send(mo, obstacle_motion_tx_);
+    send_obstacle(obstacles_[repeat_cursor_++], sync.tick);
 }
 
 template <int N>

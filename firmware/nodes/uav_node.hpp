@@ -83,6 +83,7 @@ private:
     void hold_step(const can::SimSync& sync);
     void send_handoff(const can::SimSync& sync);
     void repeat_handoff(const can::SimSync& sync);
+    void send_obstacle(const Obstacle& o, std::uint32_t tick);  ///< UAV_ObstacleDet + UAV_ObstacleMotion
     void send_detections();
     void send_status();
     template <class Msg>
