@@ -542,7 +542,11 @@ MemberReport Engine::members(std::uint8_t f, Interval* out, SlotIndex capacity) 
         // if that sample lay in a window that reads it.
         if (last_sample_ < s.first || last_sample_ > s.need) return r;
         const Cell* values = scratch_[m.node];
-        for (SlotIndex i = 0; i < n; ++i) out[i] = Interval{values[i].f, values[i].f};
+        for (SlotIndex i = 0; i < n; ++i) {
+            // A NaN member (the formula is then undefined) is reported as -inf, as the engine stores it.
+            const float v = values[i].f == values[i].f ? values[i].f : kNegInf;
+            out[i] = Interval{v, v};
+        }
         r.available = r.exact = true;
         r.time = last_sample_;
         return r;
