@@ -1,15 +1,7 @@
 # C++ codecs generated from the DBC at build time (tools/dbc/generate_codecs.py, canmatrix).
 set(FLEET_CODEC_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-set(FLEET_CODEC_HEADERS
-    ${FLEET_CODEC_DIR}/fleet_can/codecs.hpp
-    ${FLEET_CODEC_DIR}/fleet_can/catalogue.hpp)
-add_custom_command(
-    OUTPUT ${FLEET_CODEC_HEADERS}
-    COMMAND ${FLEET_PYTHON} ${PROJECT_SOURCE_DIR}/tools/dbc/generate_codecs.py ${FLEET_DBC} ${FLEET_CODEC_DIR}
-    DEPENDS ${FLEET_DBC} ${PROJECT_SOURCE_DIR}/tools/dbc/generate_codecs.py
-    COMMENT "Generating CAN codecs from can_dbc/fleet.dbc"
-    VERBATIM)
-add_custom_target(fleet_can_codegen DEPENDS ${FLEET_CODEC_HEADERS})
+include(${PROJECT_SOURCE_DIR}/cmake/FleetCodegen.cmake)
+fleet_generate_codecs(fleet_can_codegen ${PROJECT_SOURCE_DIR} ${FLEET_PYTHON} ${FLEET_DBC} ${FLEET_CODEC_DIR})
 
 # Firmware codecs (codecs.hpp) and the host catalogue (catalogue.hpp) share one include root.
 add_library(fleet_can_codecs INTERFACE)

@@ -27,18 +27,10 @@ set(FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fr
 add_compile_options(${FUZZ_SAN} -fsanitize=fuzzer-no-link)
 add_link_options(${FUZZ_SAN})
 
-# Codecs: the same generator command as can_dbc/CMakeLists.txt.
+# Codecs: the same generator rule as can_dbc/CMakeLists.txt.
 set(FLEET_CODEC_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-set(FLEET_CODEC_HEADERS
-    ${FLEET_CODEC_DIR}/fleet_can/codecs.hpp
-    ${FLEET_CODEC_DIR}/fleet_can/catalogue.hpp)
-add_custom_command(
-    OUTPUT ${FLEET_CODEC_HEADERS}
-    COMMAND ${FLEET_PYTHON} ${FLEET_ROOT}/tools/dbc/generate_codecs.py ${FLEET_DBC} ${FLEET_CODEC_DIR}
-    DEPENDS ${FLEET_DBC} ${FLEET_ROOT}/tools/dbc/generate_codecs.py
-    COMMENT "Generating CAN codecs from can_dbc/fleet.dbc"
-    VERBATIM)
-add_custom_target(fuzz_codegen DEPENDS ${FLEET_CODEC_HEADERS})
+include(${FLEET_ROOT}/cmake/FleetCodegen.cmake)
+fleet_generate_codecs(fuzz_codegen ${FLEET_ROOT} ${FLEET_PYTHON} ${FLEET_DBC} ${FLEET_CODEC_DIR})
 
 add_library(fuzz_headers INTERFACE)
 add_dependencies(fuzz_headers fuzz_codegen)
