@@ -56,16 +56,12 @@ void check_reports(const Engine& e) {
             FUZZ_CHECK(r.bounds.lo <= r.bounds.hi, "formula %d: bounds [%g, %g] inverted", f, double(r.bounds.lo),
                        double(r.bounds.hi));
         }
-        // Called in every build (ASan sees its reads); the NaN check is strict only, because
-        // members() passes a NaN on (known, crashes/README.md).
         const MemberReport m = e.members(f, g_members, static_cast<SlotIndex>(kMaxSlots));
         FUZZ_CHECK(!m.available || m.count <= kMaxSlots, "formula %d: %u members", f, unsigned(m.count));
-#ifdef FUZZ_STRICT
         for (SlotIndex s = 0; m.available && s < m.count; ++s) {
             not_nan(g_members[s].lo, "member lower value", f);
             not_nan(g_members[s].hi, "member upper value", f);
         }
-#endif
     }
 }
 

@@ -57,6 +57,12 @@ def spec_seeds(out):
                 break
             body += b"\n" + cont
         write(out, "fuzz_spec", f"formula{k}", short + body + b"\n\0" + bytes([k, 8, k % 4]) + fields[:400])
+    # Regression seeds: inputs of fixed findings (crashes/README.md).
+    write(out, "fuzz_spec", "member_nan_inf_minus_inf", b"formula m = forall u in uav: u.x + inf >= inf\n\0\0\1\0")
+    phi1 = (b"const r_s = 50\nformula phi1 = F[0, 100] forall s in signal:\n"
+            b"    min a in uav within [0, r_s] of s: dist(s, a) <= 3 * s.sigma\n")
+    write(out, "fuzz_spec", "member_nan_huge_sigma",  # sigma 3e38 (pick 8), no UAV within r_s
+          phi1 + b"\0" + bytes([0, 0, 3]) + bytes(20) + bytes([12, 12, 8, 0, 0, 0, 2, 0]) + bytes(12))
     write(out, "fuzz_spec", "operators",
           b"const a = 0.2\nformula u = (exists x in any: x.x >= 1) U[0, a] not (forall y in ugv within [0, inf] "
           b"of (1, 2) except x: |y.tx - y.x| <= 3)\nformula c = atleast(2) s in signal | obstacle: "
