@@ -16,9 +16,11 @@ class Inbox {
 public:
     static constexpr std::uint8_t kCapacity = Msg::kInstances;
 
-    /// Up to kMaxLostInARow frames lost in a row are counted (lost_frames) but the next one is
-    /// taken: it is fresh, and rejecting it would turn one lost frame into two.
-    static constexpr std::uint8_t kMaxLostInARow = 2u;
+    /// Frames lost in a row are counted (lost_frames) and the next one is taken: it is fresh, and
+    /// rejecting it would turn three lost frames into four. Any gap the 4-bit alive counter can
+    /// express is taken: freshness comes from the tick (SyncGate, each frame's TickEcho), not from
+    /// the counter, which only has to catch a repeated (stuck or replayed) frame.
+    static constexpr std::uint8_t kMaxLostInARow = kAliveCounterModulo - 2u;
 
     explicit Inbox(std::uint8_t max_counter_delta = kMaxLostInARow + 1u) {
         for (auto& rx : sequence_) rx = AliveCounterRx(max_counter_delta);

@@ -72,11 +72,20 @@ void MonitorNode::on_frame(const hal::CanFrame& f) {
     if (sync_in_.owns(f)) {
         if (sync_gate_.offer(sync_in_, f, rejects_)) on_sync(sync_in_.latest(0));
     } else if (uav_in_.owns(f)) {
-        uav_in_.offer(f, rejects_);
+        const auto i = static_cast<std::uint8_t>(f.id - can::UavState::kBaseId);
+        if (uav_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        const can::UavState& m = uav_in_.latest(i);
+        uav_hist_[i].put(m.tick_echo, PlanePoint{m.pos_x_m, m.pos_y_m});
     } else if (ugv_in_.owns(f)) {
-        ugv_in_.offer(f, rejects_);
+        const auto i = static_cast<std::uint8_t>(f.id - can::UgvState::kBaseId);
+        if (ugv_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        const can::UgvState& m = ugv_in_.latest(i);
+        ugv_hist_[i].put(m.tick_echo, PlanePoint{m.pos_x_m, m.pos_y_m});
     } else if (centroid_in_.owns(f)) {
-        centroid_in_.offer(f, rejects_);
+        const auto i = static_cast<std::uint8_t>(f.id - can::UavCentroid::kBaseId);
+        if (centroid_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        const can::UavCentroid& m = centroid_in_.latest(i);
+        cen_hist_[i].put(m.tick_echo, PlanePoint{m.centroid_x_m, m.centroid_y_m});
     } else if (handoff_in_.owns(f)) {
         const auto i = static_cast<std::uint8_t>(f.id - can::UavHandoff::kBaseId);
         if (handoff_in_.offer(f, rejects_) != CodecStatus::Ok) return;
@@ -97,13 +106,20 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
     const hal::TimeNs start = cpu_clock_.now_ns();
     tick_ = sync.tick;
     tick_period_s_ = static_cast<float>(sync.tick_period_ms) * 1e-3f;
-    if (has_states_ && !finished_) take_sample(states_tick_);
-    if (sync.phase == 2 && !finished_) {
-        engine_.finish();
+    // One sample per tick, also for ticks whose SYNC this node lost (their values come from the
+    // tick-tagged histories), so the engine's sample index stays the mission's tick.
+    // The last sample is the last planning tick's, also when the SYNC that ends the mission is a
+    // repetition (the time master repeats it until it has every verdict, DESIGN §6).
+    const std::uint32_t samples_end =
+        sync.phase == 2 && config_.end_tick != 0 && config_.end_tick < sync.tick ? config_.end_tick : sync.tick;
+    for (std::uint32_t t = states_tick_; has_states_ && !finished_ && t < samples_end; ++t) take_sample(t);
+    if (sync.phase == 2) {
+        if (!finished_) engine_.finish();
         finished_ = true;
-        publish(true);
+        publish(true);  // again on a repeated end: a lost verdict is sent once more
     } else if (!finished_) {
-        remember_states(sync.tick);
+        has_states_ = true;
+        states_tick_ = sync.tick;
         phase_ = sync.phase;
         if (sync.phase == 1) {
             guide(sync.tick);
@@ -121,52 +137,37 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
     send(st, status_tx_);
 }
 
-void MonitorNode::remember_states(std::uint32_t tick) {
-    const auto echo = static_cast<std::uint8_t>(tick & 0xFFu);
-    // The array bound is repeated in the loop conditions for the compiler's bounds analysis;
-    // the constructor already capped the fleet at it.
-    for (std::uint8_t i = 0; i < config_.uavs && i < can::UavState::kInstances; ++i) {
-        const bool fresh = uav_in_.has(i) && uav_in_.latest(i).tick_echo == echo;
-        uav_age_[i] = fresh ? 0 : static_cast<std::uint8_t>(uav_age_[i] < 255 ? uav_age_[i] + 1 : 255);
-        if (uav_in_.has(i)) {
-            uav_x_[i] = uav_in_.latest(i).pos_x_m;
-            uav_y_[i] = uav_in_.latest(i).pos_y_m;
-        }
-    }
-    for (std::uint8_t i = 0; i < config_.ugvs && i < can::UgvState::kInstances; ++i) {
-        const bool fresh = ugv_in_.has(i) && ugv_in_.latest(i).tick_echo == echo;
-        ugv_age_[i] = fresh ? 0 : static_cast<std::uint8_t>(ugv_age_[i] < 255 ? ugv_age_[i] + 1 : 255);
-        if (ugv_in_.has(i)) {
-            ugv_x_[i] = ugv_in_.latest(i).pos_x_m;
-            ugv_y_[i] = ugv_in_.latest(i).pos_y_m;
-        }
-    }
-    has_states_ = true;
-    states_tick_ = tick;
-}
-
 void MonitorNode::take_sample(std::uint32_t k) {
     const auto echo = static_cast<std::uint8_t>(k & 0xFFu);
     const bool coverage = phase_ == 0;  // the phase tick k belonged to
     bool trustworthy = true;
-    const auto age_ok = [&](std::uint8_t age) {
+    const auto age_ok = [&](std::uint8_t age, std::uint8_t hold = kHoldTicks) {
         if (age != 0) ++counters_.stale_values;
-        return age <= kHoldTicks;
+        return age <= hold;
     };
-    for (std::uint8_t i = 0; i < config_.uavs; ++i) {
+    // A value missing for tick k is held from an earlier tick (kHoldTicks, kCentroidHoldTicks).
+    const auto take = [&](const EchoHistory<kHistoryDepth>& h, float& x, float& y, std::uint8_t& age) {
+        const PlanePoint* p = h.find(echo);
+        if (p != nullptr) {
+            x = p->x_m;
+            y = p->y_m;
+            age = 0;
+        } else {
+            age = static_cast<std::uint8_t>(age < 255 ? age + 1 : 255);
+        }
+        return p != nullptr;
+    };
+    for (std::uint8_t i = 0; i < config_.uavs && i < can::UavState::kInstances; ++i) {
+        take(uav_hist_[i], uav_x_[i], uav_y_[i], uav_age_[i]);
         trustworthy = age_ok(uav_age_[i]) && trustworthy;
-        const bool fresh = centroid_in_.has(i) && centroid_in_.latest(i).tick_echo == echo;
-        if (fresh) {
-            cen_x_[i] = centroid_in_.latest(i).centroid_x_m;
-            cen_y_[i] = centroid_in_.latest(i).centroid_y_m;
-            cen_age_[i] = 0;
-        } else if (coverage) {  // centroids matter for phi2 over [0, t_c] only
-            cen_age_[i] = static_cast<std::uint8_t>(cen_age_[i] < 255 ? cen_age_[i] + 1 : 255);
-            trustworthy = age_ok(cen_age_[i]) && trustworthy;
+        if (coverage) {  // centroids matter for phi2 over [0, t_c] only
+            take(cen_hist_[i], cen_x_[i], cen_y_[i], cen_age_[i]);
+            trustworthy = age_ok(cen_age_[i], kCentroidHoldTicks) && trustworthy;
         }
         snapshot_.set({LocType::Uav, i}, monitor::Location{uav_x_[i], uav_y_[i], cen_x_[i], cen_y_[i]});
     }
-    for (std::uint8_t i = 0; i < config_.ugvs; ++i) {
+    for (std::uint8_t i = 0; i < config_.ugvs && i < can::UgvState::kInstances; ++i) {
+        take(ugv_hist_[i], ugv_x_[i], ugv_y_[i], ugv_age_[i]);
         trustworthy = age_ok(ugv_age_[i]) && trustworthy;
         // phi4 needs the handoff's x*. The UAVs repeat it every second; until it is here the
         // sample carries a target far away (phi4's F cannot pick a fake "reached" from it), and

@@ -8,7 +8,8 @@
 // runs one tick behind the fleet. Signals and obstacles are the mission's (configuration),
 // targets come from the handoffs (or their corrections, below).
 //
-// Stale or missing data: a value is held for at most kHoldTicks ticks; beyond that the
+// Stale or missing data: a value is held for at most kHoldTicks ticks (centroids
+// kCentroidHoldTicks); beyond that the
 // sample is not trustworthy and every formula's verdict becomes "unknown" for the rest of
 // the run (robustness still published, marked unknown) - never a wrong number passed as good.
 //
@@ -28,6 +29,7 @@
 #include "core/e2e.hpp"
 #include "core/inbox.hpp"
 #include "core/step_stats.hpp"
+#include "nodes/echo_history.hpp"
 #include "fleet_can/codecs.hpp"
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
@@ -88,10 +90,18 @@ public:
     /// type). An image gives what its spec needs (Engine::cells_required(); begin_status()
     /// says CellsTooFew when it is short).
     static constexpr std::uint32_t kHostCells = 16384;
+    // How long a missing value may be held, sized for the fleet's loss requirement (5 % of frames
+    // lost and 1 % corrupted, independently; docs/design.md §6) so that a run ends "unknown" by
+    // chance with probability below 1e-3:
+    /// A vehicle state is missing when its one frame is (p = 0.06): 6 in a row, 5e-8 per vehicle-tick.
     static constexpr std::uint8_t kHoldTicks = 5;
-    /// Planning samples a UGV may lack its handoff (the UAVs repeat it every 10 ticks) before the
-    /// sample is untrustworthy: two repetitions lost.
-    static constexpr std::uint32_t kTargetWaitTicks = 25;
+    /// A centroid is missing when the UAV lost the SYNC or the monitor lost the centroid
+    /// (p = 0.12): 11 in a row, 7e-11 per UAV-tick. Centroids enter phi2 only, next to a fresh state.
+    static constexpr std::uint8_t kCentroidHoldTicks = 10;
+    /// Planning samples a UGV may lack its handoff before the sample is untrustworthy. The UAVs
+    /// repeat it every 10 ticks, each repetition missing with p = 0.12: 5 in a row, 2.5e-5 per UGV.
+    /// The sample meanwhile carries a far target, so phi4 cannot count a fake "reached".
+    static constexpr std::uint32_t kTargetWaitTicks = 45;
 
     /// `spec` and `cells` (the engine's state, `cell_count` of them) must outlive the node.
     /// begin_status() tells whether the engine accepted the spec in those cells.
@@ -117,7 +127,6 @@ public:
 private:
     void on_sync(const can::SimSync& sync);
     void take_sample(std::uint32_t sample_tick);
-    void remember_states(std::uint32_t tick);
     void publish(bool final_report);
     void guide(std::uint32_t tick);
     void check_targets(std::uint32_t tick);
@@ -144,7 +153,13 @@ private:
     core::Inbox<can::UavHandoff> handoff_in_;
     core::RejectCounters rejects_;
 
-    // Tick-k states kept until their centroids arrive (sample k is taken at SYNC(k+1)).
+    // Each sender's last kHistoryDepth values by tick: sample k is taken at SYNC(k+1), and after
+    // lost SYNCs later still, when the inboxes already hold newer ticks' values.
+    static constexpr std::uint8_t kHistoryDepth = 4;
+    EchoHistory<kHistoryDepth> uav_hist_[can::UavState::kInstances];
+    EchoHistory<kHistoryDepth> ugv_hist_[can::UgvState::kInstances];
+    EchoHistory<kHistoryDepth> cen_hist_[can::UavCentroid::kInstances];
+    // The values sample k used (held from an earlier tick when tick k's did not come).
     float uav_x_[can::UavState::kInstances] = {}, uav_y_[can::UavState::kInstances] = {};
     float ugv_x_[can::UgvState::kInstances] = {}, ugv_y_[can::UgvState::kInstances] = {};
     std::uint8_t uav_age_[can::UavState::kInstances] = {};   ///< ticks since a fresh state / centroid

@@ -4,6 +4,7 @@
 // the end of the mission (phase 2) is accepted only at or after the mission's last tick. So a
 // replayed SYNC of a recorded run (an old tick, or a far-ahead one) and a forged early "ended"
 // are rejected as Stale and counted; the node's steps and its end follow only accepted SYNCs.
+// Once ended, only a repetition of the end (phase 2, a newer tick) is accepted.
 // The first SYNC a node hears sets the tick (a restarted node rejoins at the current tick).
 #include <cstdint>
 
@@ -25,7 +26,10 @@ public:
     core::CodecStatus check(const can::SimSync& s) const {
         const bool advances = !seen_ || (s.tick > last_tick_ && s.tick - last_tick_ <= kMaxTickJump);
         const bool end_ok = s.phase != 2 || s.tick >= end_tick_;
-        return advances && end_ok && !ended_ ? core::CodecStatus::Ok : core::CodecStatus::Stale;
+        // After the end only a repeated end (a newer tick, phase 2) passes: the time master
+        // repeats it for nodes that lost it; nothing can restart the mission.
+        const bool after_end_ok = !ended_ || s.phase == 2;
+        return advances && end_ok && after_end_ok ? core::CodecStatus::Ok : core::CodecStatus::Stale;
     }
     /// Takes a SYNC that passed check() as the current tick.
     void take(const can::SimSync& s) {

@@ -91,9 +91,18 @@ int main(int argc, char** argv) {
                          static_cast<unsigned long long>(core.counters().missing_frames), core.counters().dead_nodes);
         }
     }
-    // The monitor's final report answers the last SYNC.
-    const hal::TimeNs end = clock.now_ns() + 1000 * hal::kNsPerMs;
-    while (!fleet::sim::stop_requested() && port.receive_until(f, end) == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
+    // The monitor's final report answers the last SYNC; the end is repeated while a verdict is missing.
+    for (int r = 0; r <= SimCore::kEndRepeats && !fleet::sim::stop_requested(); ++r) {
+        if (r > 0) {
+            if (core.end_reported()) break;
+            core.send_sync(ticks - 1 + r);
+        }
+        const hal::TimeNs end = clock.now_ns() + 1000 * hal::kNsPerMs;
+        while (!fleet::sim::stop_requested() && !(r > 0 && core.end_reported()) &&
+               port.receive_until(f, end) == hal::CanStatus::Ok) {
+            core.on_frame(f, clock.now_ns());
+        }
+    }
     if (fleet::sim::stop_requested()) core.report_interrupted();
     traces.flush();
     const SimCounters& c = core.counters();

@@ -68,8 +68,14 @@ InProcessMission::~InProcessMission() = default;
 void InProcessMission::deliver_to_nodes(int tick) {
     hal::CanFrame f;
     for (std::size_t i = 0; i < uavs_.size(); ++i) {
-        const bool killed = options_.kill_uav_at_tick >= 0 && tick >= options_.kill_uav_at_tick &&
+        const bool restarted = options_.restart_uav_at_tick > options_.kill_uav_at_tick &&
+                               tick >= options_.restart_uav_at_tick;
+        const bool killed = options_.kill_uav_at_tick >= 0 && tick >= options_.kill_uav_at_tick && !restarted &&
                             static_cast<int>(i) == options_.kill_uav;
+        if (restarted && tick == options_.restart_uav_at_tick && static_cast<int>(i) == options_.kill_uav) {
+            uavs_[i] = std::make_unique<nodes::UavNode<100>>(uav_config(scenario_, static_cast<int>(i)), *uav_ports_[i],
+                                                             *uav_clock_);  // a fresh process: nothing remembered
+        }
         while (uav_ports_[i]->receive(f) == hal::CanStatus::Ok) {
             if (!killed) uavs_[i]->on_frame(f);
         }
@@ -173,6 +179,14 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
     deliver_to_nodes(ticks);  // the nodes' answers to the final SYNC
     collect_tick(ticks);
     while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
+    for (int r = 1; r <= SimCore::kEndRepeats && !core_->end_reported(); ++r) {  // a lost end or verdict
+        clock_.advance_by(kStageNs);
+        core_->send_sync(ticks - 1 + r);
+        clock_.advance_by(kStageNs);
+        deliver_to_nodes(ticks + r);
+        clock_.advance_by(kStageNs);
+        while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
+    }
     if (traces_) traces_->flush();
     result.sim = core_->counters();
     result.bus = bus_->stats();
@@ -200,6 +214,7 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
     result.uav_step_mean_ns = n ? sum / static_cast<double>(n) : 0;
     if (monitor_) {
         result.monitor_step_mean_ns = monitor_->step_stats().mean_ns();
+        result.monitor_samples = monitor_->counters().samples;
         const bool unknown = monitor_->counters().unknown_since != 0;
         for (std::uint8_t k = 0; k < monitor_->engine().formula_count(); ++k) {
             const monitor::FormulaReport& r = monitor_->engine().report(k);

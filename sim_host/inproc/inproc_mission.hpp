@@ -28,6 +28,9 @@ struct InProcessOptions {
     bool bus_log = true;
     int kill_uav_at_tick = -1;  ///< fault injection: that UAV node stops answering (index kill_uav)
     int kill_uav = 0;
+    /// ... and from this tick on (> kill_uav_at_tick) a freshly started node takes its place and
+    /// rejoins (-1: it stays dead).
+    int restart_uav_at_tick = -1;
     /// Fault injection: frames another sender puts on the bus at a tick (after its SYNC), e.g.
     /// a replayed or forged frame. Their effect is what the reliability tests check.
     std::vector<std::pair<int, hal::CanFrame>> inject;
@@ -58,6 +61,7 @@ struct MissionResult {
     double wall_s = 0;
     int ticks = 0;
     std::vector<FormulaOutcome> formulas;  ///< the monitor's final report
+    std::uint32_t monitor_samples = 0;     ///< samples the monitor's engine took (one per tick up to t_f)
     /// Node steps, mean over nodes and every step (all phases; with real_cpu_clock the UGVs and
     /// the monitor are timed on planning ticks only, their other steps count as 0).
     double ugv_step_mean_ns = 0;

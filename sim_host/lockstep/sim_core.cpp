@@ -224,11 +224,22 @@ void SimCore::record_monitor_frame(const hal::CanFrame& f) {
         const auto known = [this](const can::MonVerdict& v) {
             return v.formula < formula_names_.size() ? CodecStatus::Ok : CodecStatus::UnknownSender;
         };
-        if (verdict_in_.offer(f, rejects_, known) != CodecStatus::Ok || traces_ == nullptr) return;
+        if (verdict_in_.offer(f, rejects_, known) != CodecStatus::Ok) return;
         const can::MonVerdict& m = verdict_in_.latest(0);
+        if (verdict_reported_[m.formula]) return;  // a repetition after a repeated end
+        verdict_reported_[m.formula] = true;
+        if (traces_ == nullptr) return;
         traces_->report(name(m.formula), unbounded(m.robustness_m), verdict_name(m.verdict),
                         m.agent == 63 ? -1 : m.agent, m.decided_at_s);
     }
+}
+
+bool SimCore::end_reported() const {
+    if (!monitor_present_ || monitor_lost()) return true;
+    for (bool r : verdict_reported_) {
+        if (!r) return false;
+    }
+    return true;
 }
 
 void SimCore::report_interrupted() {
@@ -258,10 +269,14 @@ void SimCore::finish_tick(int tick) {
     const auto settle = [&](std::vector<int>& answered, std::vector<int>& missed, std::size_t i) {
         const bool ok = answered[i] == tick;
         if (ok) {
+            if (missed[i] >= kDeadAfterMisses) counters_.last_rejoin_tick = tick;
             missed[i] = 0;
         } else if (expect) {
             ++counters_.missing_frames;
-            if (++missed[i] == kDeadAfterMisses) ++counters_.nodes_lost_total;
+            if (++missed[i] == kDeadAfterMisses) {
+                ++counters_.nodes_lost_total;
+                counters_.last_loss_tick = tick;
+            }
         }
         return ok;
     };

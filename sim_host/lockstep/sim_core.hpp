@@ -8,6 +8,8 @@
 //                    monitor frames - until outputs_complete(k) or the driver's timeout;
 //   finish_tick(k)   applies the setpoints (none: the vehicle stops), integrates one
 //                    tick, writes the traces.
+// The end: SIM_Sync with phase 2 at tick t_f + 1, repeated (a newer tick each time) until the
+// monitor's verdicts are in, see end_reported().
 // A node that misses kDeadAfterMisses ticks in a row is declared lost: the time master
 // stops waiting for it and its vehicle stays stopped until it answers again.
 #include <cstdint>
@@ -31,6 +33,8 @@ struct SimCounters {
     std::uint64_t late_frames = 0;       ///< setpoints for an earlier tick
     std::uint32_t dead_nodes = 0;        ///< nodes currently declared lost
     std::uint32_t nodes_lost_total = 0;  ///< declarations of loss so far
+    int last_loss_tick = -1;             ///< tick of the latest declaration of loss
+    int last_rejoin_tick = -1;           ///< tick a node declared lost last answered again
     double slack_sum = 0;                ///< UGV QP slack delta over planning steps (Table 2)
     std::uint64_t slack_samples = 0;
     std::uint32_t target_corrections = 0;  ///< MON_Target frames heard
@@ -38,7 +42,7 @@ struct SimCounters {
 
 class SimCore {
 public:
-    static constexpr int kDeadAfterMisses = 5;
+    static constexpr int kDeadAfterMisses = 3;  // a killed node is detected within 3 periods
     static constexpr int kObstacleRefreshTicks = 10;
 
     /// traces and bus_log may be null. The port must accept every frame (no filters).
@@ -48,6 +52,7 @@ public:
     /// field): its MON_Status, the last frame of its tick, is waited for like a setpoint.
     void expect_monitor(const std::vector<std::string>& formula_names) {
         formula_names_ = formula_names;
+        verdict_reported_.assign(formula_names.size(), false);
         monitor_present_ = true;
         // Frames of formulas the spec does not have are forged: rejected, never a report row.
         const auto n = static_cast<std::uint8_t>(formula_names.size() < 255 ? formula_names.size() : 255);
@@ -55,6 +60,11 @@ public:
         members_in_.limit_instances(n);
     }
     bool monitor_lost() const { return monitor_missed_ >= kDeadAfterMisses; }
+    /// Every formula's MON_Verdict is in (or there is no live monitor to wait for). Until then
+    /// the driver repeats the SYNC that ends the mission, at most kEndRepeats times, each one
+    /// tick later: a lost end or a lost verdict costs a repetition, not the report.
+    bool end_reported() const;
+    static constexpr int kEndRepeats = 3;
     /// A run stopped before the monitor's final report (Ctrl-C): report.csv gets one row per
     /// formula with the last published lower bound and verdict "unknown", so it is complete.
     void report_interrupted();
@@ -114,6 +124,7 @@ private:
     std::vector<double> ugv_handoff_x_, ugv_handoff_y_;  ///< the handoff's original x*
     std::vector<Sighting> sightings_;
     std::vector<std::string> formula_names_;
+    std::vector<bool> verdict_reported_;  ///< one report row per formula, repeated verdicts or not
     bool monitor_present_ = false;
     int monitor_answered_ = -1;
     int monitor_missed_ = 0;

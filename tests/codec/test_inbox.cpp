@@ -44,20 +44,30 @@ TEST(Inbox, StoresLatestByVehicleIndex) {
     LONGS_EQUAL((1u << 3) | (1u << 7), inbox.received_mask());
 }
 
-TEST(Inbox, RepeatedAndSkippedCountersAreRejectedAndCounted) {
+TEST(Inbox, RepeatedCounterRejectedAndEveryGapTakenAndCounted) {
     CHECK(CodecStatus::Ok == inbox.offer(state_frame(0, 1.0f, 1.0f, 4), rejects));
     CHECK(CodecStatus::Repeated == inbox.offer(state_frame(0, 2.0f, 2.0f, 4), rejects));
-    // Up to kMaxLostInARow lost frames: the next one is fresh and taken, the loss counted.
-    static_assert(fleet::core::Inbox<fleet::can::UavState>::kMaxLostInARow == 2, "the counters below assume 2");
+    DOUBLES_EQUAL(1.0, inbox.latest(0).pos_x_m, 0.001);  // rejected frames never change state
+    // Lost frames: the next one is fresh and taken, the loss counted - 2 lost, then 3, then the
+    // largest gap the 4-bit counter can show (14 lost; 4 + 3 + 4 + 15 = 26 = 10 mod 16).
     CHECK(CodecStatus::Ok == inbox.offer(state_frame(0, 3.0f, 3.0f, 7), rejects));
-    // More in a row: rejected (the sender's sequence is lost), then re-synchronised.
-    CHECK(CodecStatus::Skipped == inbox.offer(state_frame(0, 5.0f, 5.0f, 11), rejects));
-    DOUBLES_EQUAL(3.0, inbox.latest(0).pos_x_m, 0.001);  // rejected frames never change state
-    CHECK(CodecStatus::Ok == inbox.offer(state_frame(0, 4.0f, 4.0f, 12), rejects));
+    CHECK(CodecStatus::Ok == inbox.offer(state_frame(0, 5.0f, 5.0f, 11), rejects));
+    DOUBLES_EQUAL(5.0, inbox.latest(0).pos_x_m, 0.001);
+    CHECK(CodecStatus::Ok == inbox.offer(state_frame(0, 6.0f, 6.0f, 10), rejects));
     LONGS_EQUAL(1, rejects.count(CodecStatus::Repeated));
+    LONGS_EQUAL(0, rejects.count(CodecStatus::Skipped));
+    LONGS_EQUAL(1, rejects.total());
+    LONGS_EQUAL(2 + 3 + 14, inbox.lost_frames(0));
+}
+
+TEST(Inbox, NarrowSequenceWindowRejectsALargerJumpThenResynchronises) {
+    fleet::core::Inbox<UavState> strict(3);  // at most 2 lost in a row
+    CHECK(CodecStatus::Ok == strict.offer(state_frame(0, 1.0f, 1.0f, 4), rejects));
+    CHECK(CodecStatus::Skipped == strict.offer(state_frame(0, 5.0f, 5.0f, 8), rejects));
+    DOUBLES_EQUAL(1.0, strict.latest(0).pos_x_m, 0.001);
+    CHECK(CodecStatus::Ok == strict.offer(state_frame(0, 4.0f, 4.0f, 9), rejects));
     LONGS_EQUAL(1, rejects.count(CodecStatus::Skipped));
-    LONGS_EQUAL(2, rejects.total());
-    LONGS_EQUAL(2 + 3, inbox.lost_frames(0));
+    LONGS_EQUAL(3, strict.lost_frames(0));
 }
 
 TEST(Inbox, CorruptedFrameRejectedWithDiagnostic) {

@@ -17,3 +17,8 @@ if(FLEET_VCAN_TESTS)
             ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/sigint 3 7)
     set_tests_properties(reliability_vcan_sigint PROPERTIES LABELS "reliability;vcan;release" TIMEOUT 900)
 endif()
+fleet_add_cpputest(test_lossy_bus LABEL reliability SOURCES test_lossy_bus.cpp LIBS fleet_sim_core)
+target_include_directories(test_lossy_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/mission)
+target_compile_definitions(test_lossy_bus PRIVATE
+    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")

@@ -49,8 +49,11 @@ TEST(SyncGate, TheMissionEndsOnlyAtItsEndTick) {
     CHECK_TRUE(late.accept(sync_at(159), r, 0x10));
     CHECK_TRUE(late.accept(sync_at(160, 2), r, 0x10));
     CHECK_TRUE(late.ended());
-    CHECK_FALSE(late.accept(sync_at(161), r, 0x10));  // nothing after the end
-    LONGS_EQUAL(2, r.count(CodecStatus::Stale));
+    CHECK_FALSE(late.accept(sync_at(161), r, 0x10));  // nothing restarts the mission
+    CHECK_TRUE(late.accept(sync_at(162, 2), r, 0x10));  // the end repeated, for a node that lost it
+    CHECK_TRUE(late.ended());
+    CHECK_FALSE(late.accept(sync_at(162, 2), r, 0x10));  // ... but not the same one twice
+    LONGS_EQUAL(3, r.count(CodecStatus::Stale));
 }
 
 TEST(SyncGate, FramesOfVehiclesTheMissionLacksAreRejected) {
