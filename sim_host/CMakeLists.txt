@@ -32,7 +32,11 @@ target_link_libraries(fleet_node PRIVATE fleet_sim_core fleet_hal_linux)
 add_executable(fleet_monitor apps/fleet_monitor.cpp)
 target_link_libraries(fleet_monitor PRIVATE fleet_sim_core fleet_hal_linux)
 
-# Monte Carlo: seeded in-process missions in parallel, the paper's Tables 1 and 2.
+# Monte Carlo: seeded in-process missions in parallel, the paper's Tables 1 and 2; the
+# tables, shard partials and their merge in montecarlo/.
 find_package(Threads REQUIRED)
+add_library(fleet_montecarlo STATIC montecarlo/mc_tables.cpp montecarlo/mc_partial.cpp)
+target_link_libraries(fleet_montecarlo PUBLIC fleet_sim_core Threads::Threads)
+target_compile_options(fleet_montecarlo PRIVATE -Wall -Wextra -Wshadow)
 add_executable(fleet_monte_carlo apps/fleet_monte_carlo.cpp)
-target_link_libraries(fleet_monte_carlo PRIVATE fleet_sim_core Threads::Threads)
+target_link_libraries(fleet_monte_carlo PRIVATE fleet_montecarlo Threads::Threads)

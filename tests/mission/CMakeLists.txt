@@ -35,6 +35,14 @@ if(FLEET_SLOW_TESTS)
     set_tests_properties(mission_monte_carlo_tables PROPERTIES LABELS "mission;release" TIMEOUT 900)
 endif()
 
+# Shards and merge: a partial merged alone and 4 shards merged give the single run's files
+# byte for byte; gaps, overlaps, other configurations, edited or truncated partials refused.
+# A few runs of the small scenario (about 20 s on 2 cores).
+add_test(NAME mission_monte_carlo_shards
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_monte_carlo_shards.sh $<TARGET_FILE:fleet_monte_carlo>
+        ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo_shards)
+set_tests_properties(mission_monte_carlo_shards PROPERTIES LABELS "mission" TIMEOUT 300)
+
 # The floors checker itself, on hand-written tables (fixtures/): passes on its floors, misses
 # each floor it should. A Python script test; nothing to build.
 add_test(NAME mission_monte_carlo_floors_checker
