@@ -43,6 +43,13 @@ add_test(NAME mission_monte_carlo_shards
         ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo_shards)
 set_tests_properties(mission_monte_carlo_shards PROPERTIES LABELS "mission" TIMEOUT 300)
 
+# The GNU parallel recipe (tools/cluster/mc_parallel) locally, 4 shards 2 at a time: merged
+# files equal one run's. Skipped (77) without GNU parallel.
+add_test(NAME mission_monte_carlo_parallel
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_mc_parallel.sh $<TARGET_FILE:fleet_monte_carlo>
+        ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo_parallel)
+set_tests_properties(mission_monte_carlo_parallel PROPERTIES LABELS "mission" TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # The floors checker itself, on hand-written tables (fixtures/): passes on its floors, misses
 # each floor it should. A Python script test; nothing to build.
 add_test(NAME mission_monte_carlo_floors_checker
