@@ -50,6 +50,15 @@ add_test(NAME mission_monte_carlo_parallel
         ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo_parallel)
 set_tests_properties(mission_monte_carlo_parallel PROPERTIES LABELS "mission" TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+# The Slurm recipe (tools/cluster/mc_slurm) on a single-node Slurm the test starts itself
+# (munged, slurmctld, slurmd from its build folder): sbatch --test-only, an array of 4 shards
+# and the merge job equal one run's files; a failing shard cancels the merge. About 40 s.
+# Skipped (77, reason printed) without root or slurm-wlm/munge, or if the daemons do not start.
+add_test(NAME mission_monte_carlo_slurm
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_mc_slurm.sh $<TARGET_FILE:fleet_monte_carlo>
+        ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo_slurm)
+set_tests_properties(mission_monte_carlo_slurm PROPERTIES LABELS "mission" TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # The floors checker itself, on hand-written tables (fixtures/): passes on its floors, misses
 # each floor it should. A Python script test; nothing to build.
 add_test(NAME mission_monte_carlo_floors_checker
