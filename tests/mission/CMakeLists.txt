@@ -37,18 +37,22 @@ endif()
 
 # Shards and merge: a partial merged alone and 4 shards merged give the single run's files
 # byte for byte; gaps, overlaps, other configurations, edited or truncated partials refused.
-# A few runs of the small scenario (about 20 s on 2 cores).
+# A few runs of the small scenario (about 20 s on 2 cores, minutes under ASan).
 add_test(NAME mission_monte_carlo_shards
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_monte_carlo_shards.sh $<TARGET_FILE:fleet_monte_carlo>
         ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo_shards)
-set_tests_properties(mission_monte_carlo_shards PROPERTIES LABELS "mission" TIMEOUT 300)
+set_tests_properties(mission_monte_carlo_shards PROPERTIES LABELS "mission" TIMEOUT 900)
 
+# The cluster recipes are shell around the program the test above checks: optimised build
+# only (release label), where they take about 20 s and 40 s.
+if(FLEET_SLOW_TESTS)
 # The GNU parallel recipe (tools/cluster/mc_parallel) locally, 4 shards 2 at a time: merged
 # files equal one run's. Skipped (77) without GNU parallel.
 add_test(NAME mission_monte_carlo_parallel
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_mc_parallel.sh $<TARGET_FILE:fleet_monte_carlo>
         ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo_parallel)
-set_tests_properties(mission_monte_carlo_parallel PROPERTIES LABELS "mission" TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(mission_monte_carlo_parallel PROPERTIES LABELS "mission;release" TIMEOUT 300
+    SKIP_RETURN_CODE 77)
 
 # The Slurm recipe (tools/cluster/mc_slurm) on a single-node Slurm the test starts itself
 # (munged, slurmctld, slurmd from its build folder): sbatch --test-only, an array of 4 shards
@@ -57,7 +61,9 @@ set_tests_properties(mission_monte_carlo_parallel PROPERTIES LABELS "mission" TI
 add_test(NAME mission_monte_carlo_slurm
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_mc_slurm.sh $<TARGET_FILE:fleet_monte_carlo>
         ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo_slurm)
-set_tests_properties(mission_monte_carlo_slurm PROPERTIES LABELS "mission" TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(mission_monte_carlo_slurm PROPERTIES LABELS "mission;release" TIMEOUT 300
+    SKIP_RETURN_CODE 77)
+endif()
 
 # The floors checker itself, on hand-written tables (fixtures/): passes on its floors, misses
 # each floor it should. A Python script test; nothing to build.

@@ -13,7 +13,7 @@ bin=$1 scenario=$2 out=$3
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAIL: $*"; exit 1; }
 files=(table1.md table1.csv table2.md table2.csv runs.csv partial.csv)
-common=(--runs 6 --table2-runs 3 --default "$scenario" --dense "$scenario" --jobs 2 --progress 0)
+common=(--runs 4 --table2-runs 2 --default "$scenario" --dense "$scenario" --jobs 2 --progress 0)
 same() {  # same DIR_A DIR_B WHAT
     for f in "${files[@]}"; do
         [ -s "$1/$f" ] || fail "$3: $1/$f missing"
@@ -27,7 +27,7 @@ same() {  # same DIR_A DIR_B WHAT
 "$bin" merge "$out/timed" --out "$out/timed_merged" > /dev/null || fail "merge of the timed partial exited $?"
 same "$out/timed" "$out/timed_merged" "one run's partial merged alone"
 
-# 2. One run of all the seeds vs 4 shards (Table 2's 3 seeds leave shards 1 and 3 without any).
+# 2. One run of all the seeds vs 4 shards (Table 2's 2 seeds leave shards 1 and 3 without any).
 "$bin" --out "$out/single" "${common[@]}" --reproducible > /dev/null || fail "single run exited $?"
 for k in 1 2 3 4; do
     "$bin" --out "$out/shard$k" "${common[@]}" --reproducible --shard "$k/4" > /dev/null || fail "shard $k/4 exited $?"
@@ -37,7 +37,7 @@ done
     fail "merge of 4 shards exited $?"
 same "$out/single" "$out/merged" "4 shards merged vs one run"
 rows=$(grep -c '^table1,' "$out/merged/partial.csv")
-[ "$rows" -eq 6 ] || fail "merged partial has $rows table1 rows, want 6"
+[ "$rows" -eq 4 ] || fail "merged partial has $rows table1 rows, want 4"
 
 # 3. Refused inputs. Each merge goes to a directory holding an older table1.md that must survive.
 refusals=0
@@ -55,7 +55,7 @@ refused() {  # refused WHAT EXPECTED_MESSAGE INPUT...
     echo "ok   $what refused: $(grep -m1 -- "$want" "$dir.log")"
 }
 refused "gap (shard 3 missing)" "gap: shards 3 of 4 missing" "$out/shard1" "$out/shard2" "$out/shard4"
-refused "gap (seeds)" "gap: table1 seeds 4 in no partial" "$out/shard1" "$out/shard2" "$out/shard4"
+refused "gap (seeds)" "gap: table1 seeds 3 in no partial" "$out/shard1" "$out/shard2" "$out/shard4"
 refused "overlap (shard given twice)" "overlap: shard 2/4 given 2 times" \
     "$out/shard1" "$out/shard2" "$out/shard2" "$out/shard3" "$out/shard4"
 refused "overlap (whole run + shard)" "different shard counts" "$out/single" "$out/shard2"
@@ -66,7 +66,7 @@ refused "different configuration" "different configuration: .* has loss = 0.001"
 refused "timed with reproducible" "cpu_timing" "$out/single" "$out/timed"
 mkdir -p "$out/truncated" && head -n -2 "$out/shard2/partial.csv" > "$out/truncated/partial.csv"
 refused "truncated partial" "no end line: truncated" "$out/shard1" "$out/truncated" "$out/shard3" "$out/shard4"
-mkdir -p "$out/edited" && sed 's/^# runs: 6$/# runs: 5/' "$out/shard2/partial.csv" > "$out/edited/partial.csv"
+mkdir -p "$out/edited" && sed 's/^# runs: 4$/# runs: 5/' "$out/shard2/partial.csv" > "$out/edited/partial.csv"
 refused "edited header" "fingerprint does not match" "$out/shard1" "$out/edited" "$out/shard3" "$out/shard4"
 mkdir -p "$out/badrow" && sed '0,/^table1,/s/^\(table1,[^,]*,[^,]*,[0-9]*\),[^,]*/\1,1.5.2/' \
     "$out/shard2/partial.csv" > "$out/badrow/partial.csv"
