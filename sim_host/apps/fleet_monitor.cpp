@@ -34,10 +34,14 @@ int main(int argc, char** argv) {
     }
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
+    // The node's own step counters (exit line, status frames) on the clock its steps are
+    // judged on: thread CPU time in lockstep, the wall clock in real time (apps/step_timing.hpp).
+    sim::ThreadCpuClock cpu_clock;
+    const hal::Clock& step_clock = sim::realtime_requested(args) ? static_cast<const hal::Clock&>(clock) : cpu_clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
     std::vector<monitor::Cell> cells(nodes::MonitorNode::kHostCells);
-    auto node = std::make_unique<nodes::MonitorNode>(sim::monitor_config(s), *spec, port, clock, cells.data(),
+    auto node = std::make_unique<nodes::MonitorNode>(sim::monitor_config(s), *spec, port, step_clock, cells.data(),
                                                      nodes::MonitorNode::kHostCells);
     if (node->begin_status() != monitor::EngineStatus::Ok) {
         std::fprintf(stderr, "fleet_monitor: the engine refused the spec (status %d)\n",

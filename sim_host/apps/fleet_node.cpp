@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
     }
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
+    // The node's own step counters (exit line, status frames) on the clock its steps are
+    // judged on: thread CPU time in lockstep, the wall clock in real time (apps/step_timing.hpp).
+    sim::ThreadCpuClock cpu_clock;
+    const hal::Clock& step_clock = sim::realtime_requested(args) ? static_cast<const hal::Clock&>(clock) : cpu_clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(4u << 20);
     const auto i = static_cast<std::uint8_t>(index);
@@ -48,12 +52,12 @@ int main(int argc, char** argv) {
         hal::CanFilter f[nodes::UavNode<100>::kFilterCount];
         nodes::UavNode<100>::acceptance_filters(i, f);
         port.set_filters(f, nodes::UavNode<100>::kFilterCount);
-        uav = std::make_unique<nodes::UavNode<100>>(sim::uav_config(s, index), port, clock);
+        uav = std::make_unique<nodes::UavNode<100>>(sim::uav_config(s, index), port, step_clock);
     } else {
         hal::CanFilter f[nodes::UgvNode::kFilterCount];
         nodes::UgvNode::acceptance_filters(i, f);
         port.set_filters(f, nodes::UgvNode::kFilterCount);
-        ugv = std::make_unique<nodes::UgvNode>(sim::ugv_config(s, index), port, clock);
+        ugv = std::make_unique<nodes::UgvNode>(sim::ugv_config(s, index), port, step_clock);
     }
     if (!port.open()) {
         std::fprintf(stderr, "fleet_node %s %ld: %s\n", role.c_str(), index, port.last_error());

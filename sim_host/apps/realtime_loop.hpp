@@ -4,16 +4,18 @@
 // where permitted, and the node's own absolute-deadline timer (first SYNC + k x period, as
 // clock_nanosleep(TIMER_ABSTIME) would give it): a SYNC that has not arrived when the
 // timer expires is a late release, counted. Either way each step can be recorded
-// (--timing FILE) for tools/timing.
+// (--timing FILE) for tools/timing, on the wall clock and on the thread's CPU clock.
 #include <cstdio>
 #include <string>
 
 #include "apps/cli_args.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime.hpp"
+#include "apps/slow_step.hpp"
 #include "apps/step_timing.hpp"
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
+#include "inproc/thread_cpu_clock.hpp"
 #include "scenario/scenario.hpp"
 
 namespace fleet::sim {
@@ -27,7 +29,8 @@ public:
           period_ns_(static_cast<hal::TimeNs>(s.tick_period_ms) * hal::kNsPerMs),
           realtime_(realtime_requested(args)), rt_mode_(realtime_ ? enter_realtime() : "none"),
           timing_(args.get("--timing"), role, index, period_ns_, realtime_ ? "realtime" : "lockstep", rt_mode_,
-                  static_cast<std::size_t>(s.t_f_s * 1000.0 / s.tick_period_ms) + 2) {
+                  static_cast<std::size_t>(s.t_f_s * 1000.0 / s.tick_period_ms) + 2),
+          slow_step_(role, index) {
         if (realtime_) std::fprintf(stderr, "%s %ld: real-time mode %s\n", role_, index_, rt_mode_.c_str());
     }
 
@@ -57,23 +60,31 @@ public:
         return hal::CanStatus::Timeout;
     }
 
-    /// Runs `on_frame` for f; a SIM_Sync's step is timed and recorded. Its deadline: the own
-    /// timer's next expiry (real time), or one period after its start (lockstep).
+    /// Runs `on_frame` for f; a SIM_Sync's step is timed (wall and thread CPU time) and
+    /// recorded. Its deadline: the own timer's next expiry (real time), or one period after
+    /// its start (lockstep, where the record judges the CPU time instead; step_timing.hpp).
     template <class OnFrame>
     void step(const hal::CanFrame& f, OnFrame&& on_frame) {
         const long tick = StepTimingLog::sync_tick(f);
+        if (tick < 0) {
+            on_frame();
+            return;
+        }
+        // Wall clock read outside the CPU clock: the wall interval encloses the CPU interval.
         const hal::TimeNs start = clock_.now_ns();
-        on_frame();
-        if (tick < 0) return;
-        const hal::TimeNs end = clock_.now_ns();
+        const hal::TimeNs cpu_start = cpu_clock_.now_ns();
         if (!released_) {
             released_ = true;
             first_release_ns_ = start;
             first_tick_ = tick;
         }
         const long k = tick - first_tick_;
+        on_frame();
+        slow_step_.burn_if(k);
+        const hal::TimeNs cpu_end = cpu_clock_.now_ns();
+        const hal::TimeNs end = clock_.now_ns();
         next_release_ns_ = first_release_ns_ + static_cast<hal::TimeNs>(k + 1) * period_ns_;
-        timing_.record(k, start, end, realtime_ && k >= 0 ? next_release_ns_ : start + period_ns_);
+        timing_.record(k, start, end, realtime_ && k >= 0 ? next_release_ns_ : start + period_ns_, cpu_start, cpu_end);
     }
 
     /// Writes the timing records; reports late releases.
@@ -90,6 +101,8 @@ private:
     bool realtime_;
     std::string rt_mode_;
     StepTimingLog timing_;
+    ThreadCpuClock cpu_clock_;
+    SlowStepInjection slow_step_;  // test-only (FLEET_TEST_SLOW_STEP); idle otherwise
     bool released_ = false;
     hal::TimeNs first_release_ns_ = 0;
     long first_tick_ = 0;
