@@ -4,7 +4,8 @@
   test_timing_report.py --tool PATH --work DIR [unittest arguments, e.g. Outputs or BadInput]
 
 Outputs: statistics against values computed here by plain sorting, deadline misses, budget flag
-and exit codes, icount estimate, trace.json, figures, directory input, usage errors.
+and exit codes, icount estimate, trace.json, figures, directory input, usage errors; v2 records
+judged on the right clock (lockstep: CPU time; real time: wall clock against the deadline).
 BadInput: truncated, out-of-order, duplicated, garbage, wrong-header and empty files are listed
 with file:line, left out of the statistics, and give exit status 3.
 The tool is run as a program; nothing of it is imported, so the reference here is independent.
@@ -25,6 +26,8 @@ WORK = None
 PERIOD_NS = 100_000_000
 BASE_NS = 5_000_000_000_000      # some CLOCK_MONOTONIC origin
 COLUMNS = "step,start_ns,end_ns,deadline_ns,overrun"
+COLUMNS_V2 = "step,start_ns,end_ns,deadline_ns,cpu_start_ns,cpu_end_ns,overrun"
+CPU_BASE_NS = 40_000_000          # some thread CPU time already used before the first step
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
@@ -80,6 +83,31 @@ def write_timing(path, rows, role="uav", node=1, period_ns=PERIOD_NS, header="# 
     lines = [line for line in lines if line is not None]
     path.write_text("\n".join(lines) + ("\n" if newline_at_end else ""))
     return path
+
+
+def write_timing_v2(path, rows, role="uav", node=1, mode="lockstep", period_ns=PERIOD_NS,
+                    meta=None):
+    """rows: (step, start, end, deadline, cpu_start, cpu_end, overrun) or raw strings."""
+    return write_timing(path, rows, role, node, period_ns, header="# fleet-timing v2",
+                        meta=meta or f"# role={role} node={node} period_ns={period_ns} "
+                        f"clock=CLOCK_MONOTONIC cpu_clock=CLOCK_THREAD_CPUTIME_ID mode={mode} "
+                        "rt=none", columns=COLUMNS_V2)
+
+
+def lockstep_rows(rnd, n, base_ns=BASE_NS, period_ns=PERIOD_NS, max_cpu_ns=5_000_000):
+    """n lockstep steps as a preempted guest records them: a tick every 1-3 s of wall time,
+    a CPU time of at most max_cpu_ns, and a wall time that, on a third of the steps, is far
+    beyond the period (the process was preempted mid-step). Overrun judged on CPU time."""
+    rows, start, cpu = [], base_ns, CPU_BASE_NS
+    for k in range(n):
+        start += rnd.randint(1_000_000_000, 3_000_000_000)
+        cpu_ns = rnd.randint(1_000, max_cpu_ns)
+        wall_ns = cpu_ns + (rnd.randint(150_000_000, 900_000_000) if k % 3 == 1 else
+                            rnd.randint(0, 200_000))
+        rows.append((k, start, start + wall_ns, start + period_ns, cpu, cpu + cpu_ns,
+                     int(cpu_ns > period_ns)))
+        cpu += cpu_ns + rnd.randint(10_000, 90_000)
+    return rows
 
 
 def write_icount(path, counts, role="ugv", period_ns=PERIOD_NS, rows=None):
@@ -226,6 +254,90 @@ class Outputs(ToolCase):
         ugv_rows[42] = (k, s, s + PERIOD_NS, d, int(s + PERIOD_NS > d))
         write_timing(ugv, ugv_rows, "ugv", 2)
         self.assertEqual(self.run_tool("--records", uav, ugv), 0, self.stdout)
+
+    def test_lockstep_is_judged_on_cpu_time(self):
+        """A clean lockstep run whose wall times are inflated by preemption: no failure."""
+        rnd = random.Random(31)
+        rows = {n: lockstep_rows(rnd, 90) for n in (0, 1)}
+        paths = [write_timing_v2(self.dir / f"ugv_{n}.csv", rows[n], "ugv", n) for n in (0, 1)]
+        wall_misses = sum(1 for n in (0, 1) for r in rows[n] if r[2] > r[3])
+        self.assertGreater(wall_misses, 50)        # the wall clock alone would fail the run
+        self.assertEqual(self.run_tool("--records", *paths, "--fail-on-miss"), 0,
+                         self.stdout + self.stderr)
+        host = self.summary["roles"]["ugv"]["host"]
+        cpu = [r[5] - r[4] for n in (0, 1) for r in rows[n]]
+        wall = [r[2] - r[1] for n in (0, 1) for r in rows[n]]
+        self.assertEqual(host["judged"], ["cpu"])
+        for key, ref in (("duration_ns", cpu), ("cpu_ns", cpu), ("wall_ns", wall)):
+            self.assertEqual(host[key]["max"], max(ref), key)
+            self.assertEqual(host[key]["median"], nearest_rank(ref, 50), key)
+        self.assertEqual(host["deadline_misses"], 0)
+        self.assertAlmostEqual(host["worst_utilisation"], max(cpu) / PERIOD_NS, places=12)
+        self.assertFalse(host["over_budget"])
+        self.assertEqual(host["overrun_disagreements"], [])
+        section = self.section("Role ugv")
+        self.assertIn("Judged on **CPU time (CLOCK_THREAD_CPUTIME_ID) against the period**",
+                      section)
+        self.assertIn(f"| wall time (end − start), reported, not judged [µs] | {len(wall)} ", section)
+        self.assertNotIn("OVER BUDGET", self.report + self.stdout)
+        self.assertIn("All fine", self.report)
+        print(f"  lockstep: {wall_misses} of {len(wall)} steps beyond the period on the wall "
+              f"clock (max {max(wall) / 1e6:.0f} ms), CPU max {max(cpu) / 1e6:.2f} ms: exit 0")
+
+    def test_lockstep_cpu_overrun_flags_and_names_the_step(self):
+        rnd = random.Random(32)
+        uav = write_timing_v2(self.dir / "uav_0.csv", lockstep_rows(rnd, 60), "uav", 0)
+        rows = lockstep_rows(rnd, 60)
+        k, s, _, d, c0, _, _ = rows[37]
+        rows[37] = (k, s, s + 260_000_000, d, c0, c0 + 250_000_000, 1)   # 250 ms of CPU
+        for i in range(38, 60):                                          # later CPU readings
+            r = rows[i]
+            rows[i] = r[:4] + (r[4] + 250_000_000, r[5] + 250_000_000, r[6])
+        ugv = write_timing_v2(self.dir / "ugv_3.csv", rows, "ugv", 3)
+        self.assertEqual(self.run_tool("--records", uav, ugv), 1, self.stdout)
+        host = self.summary["roles"]["ugv"]["host"]
+        self.assertTrue(host["over_budget"])
+        self.assertEqual(host["deadline_misses"], 1)
+        self.assertEqual(host["worst_step"]["step"], 37)
+        self.assertEqual(host["worst_step"]["line"], 3 + 38)
+        self.assertEqual(host["worst_step"]["duration_ns"], 250_000_000)
+        self.assertFalse(self.summary["roles"]["uav"]["over_budget"])
+        verdict = " ".join(self.summary["verdict"])
+        self.assertIn(f"ugv (step 37 of {ugv}: 250000.0 µs of CPU time, period 100000.0 µs)",
+                      verdict)
+        self.assertIn("**OVER BUDGET**: the worst step took 250000.0 µs of CPU time, longer than "
+                      f"the period of 100000.0 µs: step 37, `{ugv}:41`", self.section("Role ugv"))
+        self.assertIn(f"step 37 of {ugv}", self.stdout)
+        self.assertIn("OVER BUDGET", self.stdout)
+
+    def test_realtime_is_judged_on_the_wall_clock_against_the_deadline(self):
+        rnd = random.Random(33)
+        rows, cpu = [], CPU_BASE_NS
+        for k, s, e, d, _ in clean_rows(rnd, 80):
+            rows.append((k, s, e, d, cpu, cpu + (e - s) // 2, int(e > d)))
+            cpu += e - s
+        for k in (10, 20, 30):                         # started 99 ms late: ends after the deadline
+            _, _, _, d, c0, _, _ = rows[k]
+            s = d - PERIOD_NS + 99_000_000
+            rows[k] = (k, s, s + 2_000_000, d, c0, c0 + 500_000, 1)
+        path = write_timing_v2(self.dir / "ugv_1.csv", rows, "ugv", 1, mode="realtime")
+        self.assertEqual(self.run_tool("--records", path), 0, self.stdout)
+        host = self.summary["roles"]["ugv"]["host"]
+        self.assertEqual(host["judged"], ["wall"])
+        self.assertEqual(host["deadline_misses"], 3)
+        self.assertEqual(host["duration_ns"]["max"], max(r[2] - r[1] for r in rows))
+        self.assertEqual(host["cpu_ns"]["max"], max(r[5] - r[4] for r in rows))
+        self.assertIn("Judged on **wall clock (CLOCK_MONOTONIC) against the absolute deadline**",
+                      self.section("Role ugv"))
+        self.assertIn("| CPU time (cpu_end − cpu_start), reported [µs] |", self.section("Role ugv"))
+        self.assertEqual(self.run_tool("--records", path, "--fail-on-miss"), 1, self.stdout)
+        # A wall-clock step longer than the period is over budget, whatever its CPU time.
+        k, s, _, d, c0, _, _ = rows[50]
+        rows[50] = (k, s, s + 150_000_000, d, c0, c0 + 1_000_000, 1)
+        write_timing_v2(path, rows, "ugv", 1, mode="realtime")
+        self.assertEqual(self.run_tool("--records", path), 1, self.stdout)
+        self.assertIn(f"ugv (step 50 of {path}: 150000.0 µs of wall time",
+                      " ".join(self.summary["verdict"]))
 
     def test_icount_estimate_is_instructions_over_cpu_hz(self):
         rnd = random.Random(8)
@@ -439,13 +551,40 @@ class BadInput(ToolCase):
         self.assertEqual(self.summary["excluded_rows"], len(garbage))
         print(f"  garbage: {len(garbage)} rows excluded, {len(rows)} kept")
 
+    def test_bad_v2_records_are_reported(self):
+        rnd = random.Random(41)
+        rows = lockstep_rows(rnd, 30)
+        k, s, e, d, c0, c1, o = rows[12]
+        rows[12] = (k, s, e, d, c1, c0, o)                       # CPU time going backwards
+        rows[20] = ",".join(str(v) for v in rows[20][:5]) + ",,0"   # cpu_end_ns empty
+        good = write_timing_v2(self.dir / "uav_1.csv", rows, "uav", 1)
+        base = "# role=ugv node={} period_ns=100000000 clock=CLOCK_MONOTONIC"
+        mode = write_timing_v2(self.dir / "ugv_2.csv", lockstep_rows(rnd, 20), meta=(
+            base.format(2) + " cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=turbo"))
+        clock = write_timing_v2(self.dir / "ugv_3.csv", lockstep_rows(rnd, 20), meta=(
+            base.format(3) + " cpu_clock=CLOCK_MONOTONIC mode=lockstep"))
+        missing = write_timing_v2(self.dir / "ugv_4.csv", lockstep_rows(rnd, 20), meta=(
+            base.format(4) + " mode=lockstep"))
+        old_columns = write_timing(self.dir / "ugv_5.csv", clean_rows(rnd, 20), "ugv", 5,
+                                   header="# fleet-timing v2")
+        self.assertEqual(self.run_tool("--records", good, mode, clock, missing, old_columns), 3,
+                         self.stdout)
+        self.assert_problem(str(good), 16, ["cpu_end_ns < cpu_start_ns"], excluded=1)
+        self.assert_problem(str(good), 24, ["cpu_end_ns is empty"], excluded=1)
+        self.assert_problem(str(mode), 2, ["mode 'turbo'", "file not used"], excluded=20)
+        self.assert_problem(str(clock), 2, ["cpu_clock 'CLOCK_MONOTONIC'"], excluded=20)
+        self.assert_problem(str(missing), 2, ["lacks cpu_clock"], excluded=20)
+        self.assert_problem(str(old_columns), 3, ["column line"], excluded=20)
+        self.assertEqual(self.summary["roles"]["uav"]["host"]["steps"], 28)
+
     def test_wrong_or_missing_header_excludes_the_file(self):
         rnd = random.Random(24)
         good_rows = clean_rows(rnd, 30)
         good = write_timing(self.dir / "uav_1.csv", good_rows, "uav", 1)
         cases = {
-            "v2": (write_timing(self.dir / "ugv_2.csv", clean_rows(rnd, 20), "ugv", 2,
-                                header="# fleet-timing v2"), 1, ["version 'v2'"]),
+            "v3": (write_timing(self.dir / "ugv_2.csv", clean_rows(rnd, 20), "ugv", 2,
+                                header="# fleet-timing v3"), 1,
+                   ["version 'v3'", "only v1 and v2 are understood"]),
             "none": (write_timing(self.dir / "ugv_3.csv", clean_rows(rnd, 20), "ugv", 3,
                                   header=None), 1, ["header missing"]),
             "icount": (write_timing(self.dir / "ugv_4.csv", clean_rows(rnd, 20), "ugv", 4,

@@ -3,6 +3,7 @@ unrounded) for scripts."""
 import json
 from dataclasses import dataclass, field
 
+from timing_records import JUDGED_TEXT
 from timing_stats import PERCENTILE_METHOD
 
 PROBLEMS_LISTED_PER_FILE = 100   # report.md lists this many per file; summary.json has them all
@@ -56,6 +57,15 @@ def pct(fraction):
     return f"{value:.2g} %" if 0 < value < 0.01 else f"{value:.2f} %"
 
 
+CLOCK_WORDS = {"cpu": "CPU time", "wall": "wall time"}
+MISS_RULE = {"cpu": "cpu_end_ns − cpu_start_ns > period_ns", "wall": "end_ns > deadline_ns"}
+
+
+def judged_text(judged):
+    """What a role's steps are judged on, for people: 'CPU time', 'wall time' or both."""
+    return " and ".join(CLOCK_WORDS[j] for j in judged) or "unknown"
+
+
 def period_text(periods_ns):
     return ", ".join(f"{p / 1e6:g} ms" for p in periods_ns) or "unknown"
 
@@ -75,33 +85,46 @@ def _host_section(out, result):
     if h.duration_ns is None:
         out.append("**No valid rows: no statistics for this role.**\n")
         return
+    out.append("Judged on " + "; ".join(
+        f"**{JUDGED_TEXT[j]}**" + (" (lockstep: a preempted process only delays the simulator, "
+                                   "its wall time says nothing about the step)" if j == "cpu"
+                                   else " (real time, or a v1 record without CPU time)")
+        for j in h.judged) + ".\n")
     out.append("| quantity | count | min | median | p99 | p99.9 | max |")
     out.append("|---|---:|---:|---:|---:|---:|---:|")
-    out.append("| step duration (end − start) [µs] | "
+    out.append(f"| step duration, judged ({judged_text(h.judged)}) [µs] | "
                + " | ".join(_summary_cells(h.duration_ns, us)) + " |")
+    if h.judged != ("wall",):
+        out.append("| wall time (end − start), reported, not judged [µs] | "
+                   + " | ".join(_summary_cells(h.wall_ns, us)) + " |")
+    if h.cpu_ns is not None and h.judged != ("cpu",):
+        out.append("| CPU time (cpu_end − cpu_start), reported [µs] | "
+                   + " | ".join(_summary_cells(h.cpu_ns, us)) + " |")
     out.append("| start jitter, abs(start − ideal) [µs] | "
                + " | ".join(_summary_cells(h.abs_jitter_ns, us)) + " |")
     out.append("")
     out.append(f"- Signed start jitter: {us(h.jitter_min_ns)} µs to {us(h.jitter_max_ns)} µs "
                "(negative: early).")
-    out.append(f"- Deadline misses (recomputed, end_ns > deadline_ns): **{h.misses}** of {h.steps} "
+    rule = " or ".join(MISS_RULE[j] for j in h.judged)
+    out.append(f"- Deadline misses (recomputed, {rule}): **{h.misses}** of {h.steps} "
                f"steps; overrun column: {h.overrun_flags}.")
     if h.disagreements:
         listed = ", ".join(f"`{d}:{line}` (overrun={o}, recomputed={m})"
                            for d, line, o, m in h.disagreements[:DISAGREEMENTS_LISTED])
         more = len(h.disagreements) - DISAGREEMENTS_LISTED
-        out.append(f"- **The overrun column disagrees with end > deadline on "
+        out.append(f"- **The overrun column disagrees with the recomputed miss on "
                    f"{len(h.disagreements)} rows**: {listed}"
                    + (f" and {more} more (summary.json)" if more > 0 else "") + ".")
     else:
-        out.append("- The overrun column agrees with end > deadline on every row.")
-    d, line, step, duration, period = h.worst_step
-    out.append(f"- CPU utilisation at the loop rate (duration / period): mean "
+        out.append("- The overrun column agrees with the recomputed miss on every row.")
+    d, line, step, duration, period, judged = h.worst_step
+    out.append(f"- Utilisation at the loop rate (judged duration / period): mean "
                f"{pct(h.mean_utilisation)}, worst {pct(h.worst_utilisation)} "
                f"(step {step}, `{d}:{line}`, {us(duration)} µs of {us(period)} µs).")
     if h.over_budget:
-        out.append(f"- **OVER BUDGET**: the worst step took {us(duration)} µs, longer than the "
-                   f"period of {us(period)} µs.")
+        out.append(f"- **OVER BUDGET**: the worst step took {us(duration)} µs of "
+                   f"{CLOCK_WORDS[judged]}, longer than the period of {us(period)} µs: "
+                   f"step {step}, `{d}:{line}`.")
     else:
         out.append("- Budget: ok, every step finished within its period.")
     out.append("")
@@ -173,9 +196,9 @@ def render_markdown(a):
                f"file(s); CPU clock for the icount estimate: {a.cpu_hz / 1e6:g} MHz; "
                f"deadline misses {'fail' if a.fail_on_miss else 'do not fail'} the run "
                f"(--fail-on-miss {'given' if a.fail_on_miss else 'not given'}).\n")
-    out.append("| role | timing files | valid steps | excluded rows | period | max duration [µs] "
-               "| worst util. | deadline misses | icount max (est. µs) | budget |")
-    out.append("|---|---:|---:|---:|---|---:|---:|---:|---:|---|")
+    out.append("| role | timing files | valid steps | excluded rows | period | judged on "
+               "| max duration [µs] | worst util. | deadline misses | icount max (est. µs) | budget |")
+    out.append("|---|---:|---:|---:|---|---|---:|---:|---:|---:|---|")
     for r in a.roles:
         h, c = r.host, r.icount
         periods = sorted(set((h.periods_ns if h else ()) + (c.periods_ns if c else ())))
@@ -185,22 +208,32 @@ def render_markdown(a):
         out.append(f"| [{r.role}](#role-{r.role}) | {len(h.files) if h else 0} | "
                    f"{h.steps if h else 0} | "
                    f"{(h.excluded_rows if h else 0) + (c.excluded_rows if c else 0)} | "
-                   f"{period_text(periods)} | {us(h.duration_ns.max) if has_host else '—'} | "
+                   f"{period_text(periods)} | {judged_text(h.judged) if h else '—'} | "
+                   f"{us(h.duration_ns.max) if has_host else '—'} | "
                    f"{pct(h.worst_utilisation) if has_host else '—'} | "
                    f"{h.misses if has_host else '—'} | {icount_max} | "
                    f"{'**OVER BUDGET**' if r.over_budget else 'ok'} |")
     out.append("")
     out.append("## Method\n")
-    out.append("- Step duration = end_ns − start_ns. Ideal start of step k = start_ns of the "
+    out.append("- Each step is judged on the clock its run's mode calls for: a lockstep step "
+               "(fleet-timing v2, mode=lockstep) on its thread CPU time, cpu_end_ns − "
+               "cpu_start_ns (CLOCK_THREAD_CPUTIME_ID), against the period; a real-time step "
+               "(mode=realtime, or a v1 record) on the wall clock, end_ns − start_ns "
+               "(CLOCK_MONOTONIC), its miss being end_ns > deadline_ns (the absolute deadline). "
+               "In lockstep nothing waits for the wall clock: a process preempted mid-step (one "
+               "virtual CPU under User-Mode Linux, cores shared) delays the simulator, not the "
+               "mission, so its wall time is reported, never judged.")
+    out.append("- Ideal start of step k = start_ns of the "
                "file's first valid row + (k − its step) · period_ns, i.e. start_0 + k · period_ns "
-               "when step 0 is valid; jitter = start_ns − ideal start.")
+               "when step 0 is valid; jitter = start_ns − ideal start (wall clock; in lockstep "
+               "the simulator sets the pace, so it is not a real-time figure).")
     out.append(f"- Percentiles are {PERCENTILE_METHOD}.")
-    out.append("- A deadline miss is recomputed as end_ns > deadline_ns; the overrun column is "
-               "compared with it, not trusted.")
-    out.append("- Utilisation = duration / period per step; the role's figures pool the steps "
-               "of all its nodes.")
-    out.append("- A role is over budget when its worst step (host duration, or the icount "
-               "estimate at cpu_hz) is longer than its period.")
+    out.append("- A deadline miss is recomputed from the times (CPU time > period_ns, or end_ns "
+               "> deadline_ns); the overrun column is compared with it, not trusted.")
+    out.append("- Utilisation = judged duration / period per step; the role's figures pool the "
+               "steps of all its nodes.")
+    out.append("- A role is over budget when its worst step (judged host duration, or the "
+               "icount estimate at cpu_hz) is longer than its period.")
     out.append(f"- icount times are estimates: {ICOUNT_ESTIMATE_NOTE}.")
     out.append("- Rows listed under Problems are excluded from every statistic, plot and the "
                "trace.\n")
@@ -243,7 +276,12 @@ def _host_dict(h):
         return None
     return {"files": [f.display for f in h.files], "steps": h.steps,
             "excluded_rows": h.excluded_rows, "periods_ns": list(h.periods_ns),
+            "judged": list(h.judged),
             "duration_ns": h.duration_ns.as_dict() if h.duration_ns else None,
+            "wall_ns": h.wall_ns.as_dict() if h.wall_ns else None,
+            "cpu_ns": h.cpu_ns.as_dict() if h.cpu_ns else None,
+            "worst_step": dict(zip(("file", "line", "step", "duration_ns", "period_ns", "judged"),
+                                   h.worst_step)) if h.worst_step else None,
             "abs_jitter_ns": h.abs_jitter_ns.as_dict() if h.abs_jitter_ns else None,
             "jitter_min_ns": h.jitter_min_ns, "jitter_max_ns": h.jitter_max_ns,
             "deadline_misses": h.misses, "overrun_flags": h.overrun_flags,

@@ -31,13 +31,19 @@ def _empty_figure(path, title, why):
     plt.close(fig)
 
 
+def _judged(files):
+    """What the durations are: the clock(s) the files are judged on."""
+    clocks = sorted({f.judged for f in files if f.usable})
+    return " and ".join({"cpu": "CPU time", "wall": "wall time, end - start"}[c] for c in clocks)
+
+
 def _label(rec):
     return f"node {rec.node} ({rec.path.name})" if rec.node is not None else rec.path.name
 
 
 def duration_histogram(path, role, files):
     """Histogram of the step durations of every node of the role."""
-    title = f"{role}: step duration (end - start)"
+    title = f"{role}: step duration ({_judged(files)})"
     durations_us = np.array([r.duration_ns / 1e3 for f in files for r in f.rows])
     if durations_us.size == 0:
         return _empty_figure(path, title, "no valid rows")
@@ -75,7 +81,7 @@ def duration_histogram(path, role, files):
 def duration_series(path, role, files):
     """Duration of every step against its step number, one series per file, with the period
     (the step's budget) and the deadline misses marked."""
-    title = f"{role}: step duration per step"
+    title = f"{role}: step duration ({_judged(files)}) per step"
     if not any(f.rows for f in files):
         return _empty_figure(path, title, "no valid rows")
     fig, ax = plt.subplots(figsize=(9, 4.5))
@@ -97,7 +103,7 @@ def duration_series(path, role, files):
         ax.axhline(p, color=PERIOD_COLOUR, ls="--", lw=1.2, label=f"period (budget) {p / 1e3:g} ms")
     misses = sum(r.missed for f in files for r in f.rows)
     if misses:
-        ax.plot([], [], "x", color=MISS_COLOUR, label=f"deadline miss (end > deadline): {misses}")
+        ax.plot([], [], "x", color=MISS_COLOUR, label=f"deadline miss (judged): {misses}")
     if _wide_spread(shown + periods_us):
         ax.set_yscale("log")
         ax.set_ylabel("step duration [µs] (log scale)")

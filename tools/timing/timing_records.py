@@ -1,8 +1,15 @@
 """Reading and checking the step-timing input files.
 
-Two formats, both written by the nodes' timing recorders (see README.md):
+Two kinds, both written by the nodes' timing recorders (see README.md):
 
-  fleet-timing v1   host timing records, one file per node process
+  fleet-timing v2   host timing records, one file per node process: wall and thread CPU time
+      # fleet-timing v2
+      # role=uav node=3 period_ns=100000000 clock=CLOCK_MONOTONIC cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=lockstep
+      step,start_ns,end_ns,deadline_ns,cpu_start_ns,cpu_end_ns,overrun
+    A lockstep step is judged on its CPU time (cpu_end_ns - cpu_start_ns > period_ns), a
+    real-time step on the wall clock against its absolute deadline (end_ns > deadline_ns).
+
+  fleet-timing v1   the same without CPU time and mode (older records): judged on the wall clock
       # fleet-timing v1
       # role=uav node=3 period_ns=100000000 clock=CLOCK_MONOTONIC
       step,start_ns,end_ns,deadline_ns,overrun
@@ -40,9 +47,20 @@ class Format:
 
 TIMING = Format("timing", "# fleet-timing", "v1", ("role", "node", "period_ns", "clock"),
                 ("step", "start_ns", "end_ns", "deadline_ns", "overrun"))
+TIMING_V2 = Format("timing", "# fleet-timing", "v2",
+                   ("role", "node", "period_ns", "clock", "cpu_clock", "mode"),
+                   ("step", "start_ns", "end_ns", "deadline_ns", "cpu_start_ns", "cpu_end_ns",
+                    "overrun"))
+TIMING_FORMATS = (TIMING, TIMING_V2)
 ICOUNT = Format("icount", "# fleet-icount", "v1", ("role", "image", "period_ns"),
                 ("step", "instructions"))
 TIMING_CLOCK = "CLOCK_MONOTONIC"
+TIMING_CPU_CLOCK = "CLOCK_THREAD_CPUTIME_ID"
+# What a step is judged on, by the run's mode: lockstep waits for no wall clock (a preempted
+# process only delays the simulator), so its CPU time; real time, its absolute deadline.
+JUDGED_BY_MODE = {"lockstep": "cpu", "realtime": "wall"}
+JUDGED_TEXT = {"cpu": "CPU time (CLOCK_THREAD_CPUTIME_ID) against the period",
+               "wall": "wall clock (CLOCK_MONOTONIC) against the absolute deadline"}
 
 
 @dataclass
@@ -65,14 +83,31 @@ class TimingRow:
     end_ns: int
     deadline_ns: int
     overrun: int        # the recorder's flag, 0/1
+    period_ns: int = 0
+    cpu_start_ns: int = None    # v2 only
+    cpu_end_ns: int = None
+    judged: str = "wall"        # "cpu" or "wall" (JUDGED_BY_MODE)
 
     @property
-    def duration_ns(self):
+    def wall_ns(self):
         return self.end_ns - self.start_ns
 
     @property
+    def cpu_ns(self):
+        """Thread CPU time of the step; None in a v1 record."""
+        return None if self.cpu_start_ns is None else self.cpu_end_ns - self.cpu_start_ns
+
+    @property
+    def duration_ns(self):
+        """The duration the step is judged on: CPU time (lockstep) or wall time."""
+        return self.cpu_ns if self.judged == "cpu" else self.wall_ns
+
+    @property
     def missed(self):
-        """Deadline miss recomputed from the times, independent of the overrun column."""
+        """Miss recomputed from the times, independent of the overrun column: CPU time over
+        the period (judged on CPU), or end after the absolute deadline (wall)."""
+        if self.judged == "cpu":
+            return self.cpu_ns > self.period_ns
         return self.end_ns > self.deadline_ns
 
 
@@ -104,6 +139,11 @@ class RecordFile:
     @property
     def period_ns(self):
         return self.meta.get("period_ns")
+
+    @property
+    def judged(self):
+        """"cpu" or "wall": the clock this file's steps are judged on (None: header unusable)."""
+        return self.meta.get("judged")
 
     @property
     def usable(self):
@@ -164,13 +204,22 @@ def _parse_meta(text, fmt):
     if not UINT_RE.match(period) or int(period) == 0 or int(period) > INT64_MAX:
         return None, f"period_ns {_shown(period)} is not a positive integer"
     meta["period_ns"] = int(period)
-    if fmt is TIMING:
+    if fmt in TIMING_FORMATS:
         node = pairs["node"]
         if not UINT_RE.match(node) or int(node) > INT64_MAX:
             return None, f"node {_shown(node)} is not a non-negative integer"
         meta["node"] = int(node)
         if pairs["clock"] != TIMING_CLOCK:
             return None, f"clock {_shown(pairs['clock'])} is not {TIMING_CLOCK}"
+        meta["judged"] = "wall"
+        if fmt is TIMING_V2:
+            if pairs["cpu_clock"] != TIMING_CPU_CLOCK:
+                return None, f"cpu_clock {_shown(pairs['cpu_clock'])} is not {TIMING_CPU_CLOCK}"
+            if pairs["mode"] not in JUDGED_BY_MODE:
+                return None, (f"mode {_shown(pairs['mode'])} is not "
+                              + " or ".join(JUDGED_BY_MODE))
+            meta["mode"] = pairs["mode"]
+            meta["judged"] = JUDGED_BY_MODE[pairs["mode"]]
     else:
         if pairs["image"] == "":
             return None, "image is empty"
@@ -183,8 +232,10 @@ def _check_header(lines, fmt):
     first = lines[0][1].strip()
     if first != fmt.header:
         if first.startswith(fmt.magic + " "):
+            known = [f.version for f in (TIMING_FORMATS if fmt in TIMING_FORMATS else (fmt,))]
             return 1, (f"header says version {_shown(first[len(fmt.magic) + 1:])}; "
-                       f"only {fmt.version} is understood")
+                       f"only {' and '.join(known)} {'is' if len(known) == 1 else 'are'} "
+                       "understood")
         if first.startswith("# fleet-"):
             return 1, f"header {_shown(first)} is another kind of record, expected '{fmt.header}'"
         return 1, f"header missing: line 1 is {_shown(first)}, expected '{fmt.header}'"
@@ -218,6 +269,12 @@ def _parse_fields(text, fmt):
     if "overrun" in values and values["overrun"] not in (0, 1):
         reasons.append(f"overrun = {values['overrun']}, expected 0 or 1")
     return values, reasons
+
+
+def timing_format(path):
+    """The timing format a file's first line announces (v1 when it is neither: its header
+    check then names what was found)."""
+    return TIMING_V2 if first_line(path).strip() == TIMING_V2.header else TIMING
 
 
 def parse_file(path, fmt, display=None):
@@ -271,11 +328,14 @@ def parse_file(path, fmt, display=None):
         if reasons:
             problem(number, "; ".join(reasons), 1)
             continue
-        if fmt is TIMING:
+        if fmt in TIMING_FORMATS:
             row = TimingRow(number, step, values["start_ns"], values["end_ns"],
-                            values["deadline_ns"], values["overrun"])
+                            values["deadline_ns"], values["overrun"], rec.period_ns,
+                            values.get("cpu_start_ns"), values.get("cpu_end_ns"), rec.judged)
             if row.end_ns < row.start_ns:
                 reasons.append(f"end_ns < start_ns (duration {row.end_ns - row.start_ns} ns)")
+            if row.cpu_ns is not None and row.cpu_ns < 0:
+                reasons.append(f"cpu_end_ns < cpu_start_ns (CPU time {row.cpu_ns} ns)")
         else:
             row = IcountRow(number, step, values["instructions"])
         if previous is not None:
@@ -284,7 +344,7 @@ def parse_file(path, fmt, display=None):
             elif step < previous.step:
                 reasons.append(f"step {step} after step {previous.step} (line {previous.line}): "
                                "steps go backwards")
-            if fmt is TIMING and row.start_ns <= previous.start_ns:
+            if fmt in TIMING_FORMATS and row.start_ns <= previous.start_ns:
                 reasons.append(f"start_ns {row.start_ns} not after start_ns {previous.start_ns} "
                                f"of step {previous.step} (line {previous.line}): "
                                "time goes backwards")

@@ -53,17 +53,20 @@ class HostStats:
     files: list
     steps: int
     excluded_rows: int
-    duration_ns: Summary = None          # end - start
+    duration_ns: Summary = None          # the judged duration: CPU time (lockstep) or end - start
+    wall_ns: Summary = None              # end - start, every row
+    cpu_ns: Summary = None               # cpu_end - cpu_start, rows that carry it (v2)
     abs_jitter_ns: Summary = None        # |start - ideal start|
     jitter_min_ns: int = None            # signed: negative = early
     jitter_max_ns: int = None
-    misses: int = 0                      # recomputed: end_ns > deadline_ns
+    misses: int = 0                      # recomputed: CPU time > period, or end_ns > deadline_ns
     overrun_flags: int = 0               # the recorder's overrun column
     disagreements: list = field(default_factory=list)   # (display, line, overrun, recomputed)
     mean_utilisation: float = None       # mean over steps of duration / period
     worst_utilisation: float = None      # max over steps of duration / period
-    worst_step: tuple = None             # (display, line, step, duration_ns, period_ns)
+    worst_step: tuple = None             # (display, line, step, duration_ns, period_ns, judged)
     periods_ns: tuple = ()
+    judged: tuple = ()                   # the clocks the files are judged on: "cpu", "wall"
 
     @property
     def over_budget(self):
@@ -84,7 +87,8 @@ def host_stats(files):
     """HostStats over every valid row of the given timing RecordFiles."""
     stats = HostStats(files=list(files), steps=sum(len(f.rows) for f in files),
                       excluded_rows=sum(f.excluded_rows for f in files),
-                      periods_ns=tuple(sorted({f.period_ns for f in files if f.usable})))
+                      periods_ns=tuple(sorted({f.period_ns for f in files if f.usable})),
+                      judged=tuple(sorted({f.judged for f in files if f.usable})))
     durations, jitters, worst = [], [], None
     utilisation_sum = Fraction(0)
     for f in files:
@@ -98,10 +102,12 @@ def host_stats(files):
             u = Fraction(r.duration_ns, f.period_ns)
             utilisation_sum += u
             if worst is None or u > worst[0]:
-                worst = (u, (f.display, r.line, r.step, r.duration_ns, f.period_ns))
+                worst = (u, (f.display, r.line, r.step, r.duration_ns, f.period_ns, f.judged))
     if not durations:
         return stats
     stats.duration_ns = summarize(durations)
+    stats.wall_ns = summarize([r.wall_ns for f in files for r in f.rows])
+    stats.cpu_ns = summarize([r.cpu_ns for f in files for r in f.rows if r.cpu_ns is not None])
     stats.abs_jitter_ns = summarize([abs(j) for j in jitters])
     stats.jitter_min_ns, stats.jitter_max_ns = min(jitters), max(jitters)
     stats.mean_utilisation = float(utilisation_sum / stats.steps)

@@ -39,9 +39,11 @@ def build_trace(files, role_order):
                        "args": {"sort_index": f.node}})
         for r in f.rows:
             event = {"name": f"{f.role} step", "cat": f.role, "ph": "X",
-                     "ts": _us(r.start_ns - t0), "dur": _us(r.duration_ns), "pid": pid, "tid": tid,
+                     "ts": _us(r.start_ns - t0), "dur": _us(r.wall_ns), "pid": pid, "tid": tid,
                      "args": {"step": r.step, "deadline_ts_us": _us(r.deadline_ns - t0),
                               "overrun": r.overrun, "deadline_miss": int(r.missed)}}
+            if r.cpu_ns is not None:  # the bar is wall time; the CPU time it held is an argument
+                event["args"]["cpu_us"] = _us(r.cpu_ns)
             if r.missed:
                 event["cname"] = "terrible"
             events.append(event)
