@@ -1,0 +1,171 @@
+// The step records a node process writes (NodeLoop, sim_host/apps/realtime_loop.hpp) and how
+// tools/timing/timing_report judges them. A lockstep step is judged on its thread CPU time:
+// a clean run passes, and one step made to burn 250 ms of CPU (FLEET_TEST_SLOW_STEP, the
+// test-only delay, 2.5 periods) is flagged with exit 1 and named, however fast the machine.
+#include <sys/wait.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "apps/realtime_loop.hpp"
+#include "fleet_can/codecs.hpp"
+#include "hal/linux/posix_clock.hpp"
+
+// CppUTest last: its leak-detection macros redefine new.
+#include "CppUTest/TestHarness.h"
+
+using namespace fleet;
+
+namespace {
+constexpr int kSteps = 40;
+constexpr long kSlowStep = 23;
+constexpr std::uint64_t kSlowCpuNs = 250'000'000;  // 2.5 x the 100 ms period
+const std::string kOut = FLEET_TEST_OUT_DIR;
+
+hal::CanFrame sync_frame(std::uint32_t tick) {
+    can::SimSync s;
+    s.tick = tick;
+    s.tick_period_ms = 100;
+    s.phase = 1;
+    s.alive_counter = static_cast<std::uint8_t>(tick % 16);
+    hal::CanFrame f;
+    CHECK(can::encode(s, 0, f) == core::CodecStatus::Ok);
+    return f;
+}
+
+/// Runs kSteps SYNC steps (ticks 7..) of an idle UGV node `index` through a NodeLoop that
+/// records to `path`, with FLEET_TEST_SLOW_STEP set to `slow` (empty: unset).
+void record_steps(const std::string& path, const char* slow, long index = 2) {
+    if (slow[0] != '\0') setenv("FLEET_TEST_SLOW_STEP", slow, 1);
+    else unsetenv("FLEET_TEST_SLOW_STEP");
+    std::string timing_path = path;
+    char* argv[] = {const_cast<char*>("test"), const_cast<char*>("--timing"), &timing_path[0], nullptr};
+    const sim::CliArgs args(3, argv);
+    sim::Scenario s;  // 100 ms period
+    const hal::lnx::PosixClock clock;
+    sim::NodeLoop loop(args, s, "ugv", index, clock);
+    int frames_seen = 0;
+    for (std::uint32_t k = 0; k < kSteps; ++k) {
+        hal::CanFrame other = sync_frame(7 + k);
+        other.id ^= 0x1;  // not a SIM_Sync: handled, never timed
+        loop.step(other, [&] { ++frames_seen; });
+        loop.step(sync_frame(7 + k), [&] { ++frames_seen; });
+    }
+    unsetenv("FLEET_TEST_SLOW_STEP");
+    LONGS_EQUAL(2 * kSteps, frames_seen);
+    CHECK(loop.finish());
+}
+
+struct Row {
+    long step;
+    std::uint64_t start, end, deadline, cpu_start, cpu_end;
+    int overrun;
+};
+
+std::vector<Row> read_rows(const std::string& path, std::vector<std::string>& header) {
+    std::ifstream in(path);
+    std::string line;
+    std::vector<Row> rows;
+    for (int i = 0; i < 3 && std::getline(in, line); ++i) header.push_back(line);
+    while (std::getline(in, line)) {
+        Row r{};
+        CHECK_EQUAL(7, std::sscanf(line.c_str(), "%ld,%lu,%lu,%lu,%lu,%lu,%d", &r.step, &r.start, &r.end,
+                                   &r.deadline, &r.cpu_start, &r.cpu_end, &r.overrun));
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+/// Runs timing_report on `records`; its exit status, stdout in `out`.
+int run_report(const std::string& records, const std::string& report_dir, std::string& out) {
+    const std::string cmd = std::string(FLEET_PYTHON) + " " + FLEET_TIMING_REPORT + " --records " + records +
+                            " --out " + report_dir + " 2>&1";
+    std::FILE* p = popen(cmd.c_str(), "r");
+    CHECK(p != nullptr);
+    char buf[512];
+    out.clear();
+    while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+    const int status = pclose(p);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+}  // namespace
+
+TEST_GROUP(NodeLoopTiming){};
+
+TEST(NodeLoopTiming, EveryStepCarriesWallAndThreadCpuTimeAndACleanLockstepRunPasses) {
+    const std::string dir = kOut + "/clean";
+    std::system(("rm -rf " + dir + " && mkdir -p " + dir + "/records").c_str());
+    record_steps(dir + "/records/ugv_2.csv", "");
+    std::vector<std::string> header;
+    const std::vector<Row> rows = read_rows(dir + "/records/ugv_2.csv", header);
+    STRCMP_EQUAL("# fleet-timing v2", header.at(0).c_str());
+    CHECK(header.at(1).find("role=ugv node=2 period_ns=100000000 clock=CLOCK_MONOTONIC "
+                            "cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=lockstep") != std::string::npos);
+    STRCMP_EQUAL("step,start_ns,end_ns,deadline_ns,cpu_start_ns,cpu_end_ns,overrun", header.at(2).c_str());
+    LONGS_EQUAL(kSteps, rows.size());  // one row per SYNC, none for the other frames
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        LONGS_EQUAL(k, rows[k].step);  // counted from the first SYNC (tick 7)
+        CHECK(rows[k].end >= rows[k].start);
+        CHECK(rows[k].cpu_end >= rows[k].cpu_start);
+        CHECK(k == 0 || rows[k].cpu_start >= rows[k - 1].cpu_end);  // one thread's CPU clock, monotonic
+        UNSIGNED_LONGS_EQUAL(rows[k].start + 100'000'000u, rows[k].deadline);
+        LONGS_EQUAL(0, rows[k].overrun);  // an empty step uses microseconds of CPU
+    }
+    std::string out;
+    LONGS_EQUAL(0, run_report(dir + "/records", dir + "/report", out));
+    CHECK_TEXT(out.find("OVER BUDGET") == std::string::npos, out.c_str());
+    CHECK_TEXT(out.find("judged on cpu time") != std::string::npos, out.c_str());
+    CHECK(slurp(dir + "/report/report.md").find("All fine") != std::string::npos);
+}
+
+TEST(NodeLoopTiming, ADeliberatelySlowStepIsFlaggedAndNamed) {
+    const std::string dir = kOut + "/slow";
+    std::system(("rm -rf " + dir + " && mkdir -p " + dir + "/records").c_str());
+    record_steps(dir + "/records/ugv_2.csv", "ugv:2:23:250");
+    record_steps(dir + "/records/ugv_3.csv", "ugv:2:23:250", 3);  // asked of node 2: node 3 runs normally
+    std::vector<std::string> header;
+    for (const Row& r : read_rows(dir + "/records/ugv_3.csv", header)) LONGS_EQUAL(0, r.overrun);
+    header.clear();
+    const std::vector<Row> rows = read_rows(dir + "/records/ugv_2.csv", header);
+    LONGS_EQUAL(kSteps, rows.size());
+    for (const Row& r : rows) {
+        const std::uint64_t cpu = r.cpu_end - r.cpu_start;
+        if (r.step == kSlowStep) {
+            CHECK(cpu >= kSlowCpuNs);             // spun on the CPU clock: at least the delay
+            CHECK(r.end - r.start >= kSlowCpuNs);  // CPU time never exceeds the wall time around it
+            LONGS_EQUAL(1, r.overrun);
+        } else {
+            LONGS_EQUAL(0, r.overrun);
+        }
+    }
+    std::string out;
+    LONGS_EQUAL(1, run_report(dir + "/records", dir + "/report", out));
+    const std::string named = "ugv (step 23 of " + dir + "/records/ugv_2.csv: ";
+    CHECK_TEXT(out.find(named) != std::string::npos, out.c_str());
+    CHECK_TEXT(out.find("µs of CPU time, period 100000.0 µs)") != std::string::npos, out.c_str());
+    CHECK_TEXT(out.find("OVER BUDGET") != std::string::npos, out.c_str());
+    const std::string md = slurp(dir + "/report/report.md");
+    CHECK(md.find("step 23, `" + dir + "/records/ugv_2.csv:27`") != std::string::npos);
+}
+
+TEST(NodeLoopTiming, AMalformedSlowStepRequestIsIgnoredWithADiagnostic) {
+    const std::string dir = kOut + "/malformed";
+    std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+    for (const char* bad : {"ugv:2:23", "ugv:2:23:0", "ugv:2:23:999999", "ugv:2:x:250", "ugv:2:23:250ms", "UGV:2:23:250"}) {
+        record_steps(dir + "/ugv_2.csv", bad);
+        std::vector<std::string> header;
+        for (const Row& r : read_rows(dir + "/ugv_2.csv", header)) LONGS_EQUAL_TEXT(0, r.overrun, bad);
+    }
+}
