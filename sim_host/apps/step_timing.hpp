@@ -7,10 +7,13 @@
 // the simulator, so the step is judged on its CPU time (> period); in real time the step must
 // be done by its absolute deadline on the wall clock (end > deadline). Rows go into memory
 // reserved up front and are written when the process ends, so recording costs no I/O and no
-// allocation inside the loop.
+// allocation inside the loop. The header carries the CPU clock's measured resolution: a clock
+// that counts scheduler ticks (User-Mode Linux's, 10 ms) also charges the host's preemption
+// of the guest to the running thread, and the report does not judge on it.
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -28,7 +31,31 @@ public:
                   std::string rt_mode, std::size_t expected_steps)
         : path_(std::move(path)), role_(role), node_(node), period_ns_(period_ns), mode_(mode),
           rt_mode_(std::move(rt_mode)) {
-        if (!path_.empty()) rows_.reserve(expected_steps + 16);
+        if (path_.empty()) return;
+        rows_.reserve(expected_steps + 16);
+        cpu_res_ns_ = cpu_clock_resolution_ns();
+    }
+
+    /// The smallest increment of CLOCK_THREAD_CPUTIME_ID seen while spinning on it (the
+    /// second one: the first may end a tick begun before): well under 1 us where the kernel's
+    /// scheduler clock is precise, a whole tick where it counts jiffies. 0 if the clock did
+    /// not advance twice within kProbeNs of wall time (unknown). Costs at most two ticks of CPU, once.
+    static hal::TimeNs cpu_clock_resolution_ns() {
+        constexpr hal::TimeNs kProbeNs = 200 * hal::kNsPerMs;
+        const auto read = [](clockid_t id) {
+            timespec ts{};
+            clock_gettime(id, &ts);
+            return static_cast<hal::TimeNs>(ts.tv_sec) * hal::kNsPerS + static_cast<hal::TimeNs>(ts.tv_nsec);
+        };
+        const hal::TimeNs wall_end = read(CLOCK_MONOTONIC) + kProbeNs;
+        hal::TimeNs last = read(CLOCK_THREAD_CPUTIME_ID), best = 0;
+        for (int changes = 0; changes < 3 && read(CLOCK_MONOTONIC) < wall_end;) {
+            const hal::TimeNs now = read(CLOCK_THREAD_CPUTIME_ID);
+            if (now == last) continue;
+            if (changes++ > 0 && (best == 0 || now - last < best)) best = now - last;
+            last = now;
+        }
+        return best;
     }
 
     /// The SYNC's tick when `frame` is a SIM_Sync (the frame that runs a step), else -1.
@@ -56,8 +83,9 @@ public:
         }
         std::fprintf(f,
                      "# fleet-timing v2\n# role=%s node=%ld period_ns=%" PRIu64
-                     " clock=CLOCK_MONOTONIC cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=%s rt=%s\n",
-                     role_, node_, static_cast<std::uint64_t>(period_ns_), mode_, rt_mode_.c_str());
+                     " clock=CLOCK_MONOTONIC cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=%s cpu_res_ns=%" PRIu64 " rt=%s\n",
+                     role_, node_, static_cast<std::uint64_t>(period_ns_), mode_,
+                     static_cast<std::uint64_t>(cpu_res_ns_), rt_mode_.c_str());
         std::fprintf(f, "step,start_ns,end_ns,deadline_ns,cpu_start_ns,cpu_end_ns,overrun\n");
         const bool on_cpu = judged_on_cpu();
         for (const Row& r : rows_) {
@@ -83,6 +111,7 @@ private:
     const char* mode_;
     std::string rt_mode_;
     std::vector<Row> rows_;
+    hal::TimeNs cpu_res_ns_ = 0;
 };
 
 }  // namespace fleet::sim

@@ -114,6 +114,11 @@ TEST(NodeLoopTiming, EveryStepCarriesWallAndThreadCpuTimeAndACleanLockstepRunPas
     CHECK(header.at(1).find("role=ugv node=2 period_ns=100000000 clock=CLOCK_MONOTONIC "
                             "cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=lockstep") != std::string::npos);
     STRCMP_EQUAL("step,start_ns,end_ns,deadline_ns,cpu_start_ns,cpu_end_ns,overrun", header.at(2).c_str());
+    // The CPU clock's resolution, measured: under 1 ms here, so the report judges on it.
+    const std::size_t res_at = header.at(1).find(" cpu_res_ns=");
+    CHECK(res_at != std::string::npos);
+    const unsigned long res_ns = std::strtoul(header.at(1).c_str() + res_at + 12, nullptr, 10);
+    CHECK(res_ns > 0 && res_ns < 1'000'000);
     LONGS_EQUAL(kSteps, rows.size());  // one row per SYNC, none for the other frames
     for (std::size_t k = 0; k < rows.size(); ++k) {
         LONGS_EQUAL(k, rows[k].step);  // counted from the first SYNC (tick 7)

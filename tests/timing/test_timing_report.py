@@ -86,12 +86,12 @@ def write_timing(path, rows, role="uav", node=1, period_ns=PERIOD_NS, header="# 
 
 
 def write_timing_v2(path, rows, role="uav", node=1, mode="lockstep", period_ns=PERIOD_NS,
-                    meta=None):
+                    meta=None, cpu_res_ns=250):
     """rows: (step, start, end, deadline, cpu_start, cpu_end, overrun) or raw strings."""
     return write_timing(path, rows, role, node, period_ns, header="# fleet-timing v2",
                         meta=meta or f"# role={role} node={node} period_ns={period_ns} "
                         f"clock=CLOCK_MONOTONIC cpu_clock=CLOCK_THREAD_CPUTIME_ID mode={mode} "
-                        "rt=none", columns=COLUMNS_V2)
+                        f"cpu_res_ns={cpu_res_ns} rt=none", columns=COLUMNS_V2)
 
 
 def lockstep_rows(rnd, n, base_ns=BASE_NS, period_ns=PERIOD_NS, max_cpu_ns=5_000_000):
@@ -309,6 +309,36 @@ class Outputs(ToolCase):
                       f"the period of 100000.0 µs: step 37, `{ugv}:41`", self.section("Role ugv"))
         self.assertIn(f"step 37 of {ugv}", self.stdout)
         self.assertIn("OVER BUDGET", self.stdout)
+
+    def test_lockstep_on_a_tick_cpu_clock_is_not_judged(self):
+        """CPU time in whole 10 ms ticks, host preemption charged to the running thread (as
+        User-Mode Linux's clock): over-period steps are listed as unconfirmed, not failures."""
+        rnd = random.Random(34)
+        rows = lockstep_rows(rnd, 50)
+        tick = 10_000_000
+        for i, r in enumerate(rows):
+            c0 = r[4] // tick * tick
+            c1 = c0 + (r[5] - r[4]) // tick * tick + (300_000_000 if i == 17 else 0)
+            rows[i] = r[:4] + (c0 + i * 400_000_000, c1 + i * 400_000_000, int(c1 - c0 > PERIOD_NS))
+        coarse = write_timing_v2(self.dir / "monitor_0.csv", rows, "monitor", 0, cpu_res_ns=tick)
+        unknown = write_timing_v2(self.dir / "monitor_1.csv", rows, "monitor", 1, cpu_res_ns=0)
+        self.assertEqual(self.run_tool("--records", coarse, unknown, "--fail-on-miss"), 0,
+                         self.stdout)
+        host = self.summary["roles"]["monitor"]["host"]
+        self.assertEqual(host["judged"], ["none"])
+        self.assertEqual(host["deadline_misses"], 0)
+        self.assertFalse(host["over_budget"])
+        self.assertIsNone(host["worst_step"])
+        self.assertEqual([(u["file"], u["step"], u["cpu_ns"]) for u in host["unconfirmed"]],
+                         [(str(coarse), 17, 300_000_000), (str(unknown), 17, 300_000_000)])
+        section = self.section("Role monitor")
+        self.assertIn("Judged on **nothing: lockstep, and the CPU clock counts scheduler ticks**",
+                      section)
+        self.assertIn(f"step 17 of `{coarse}:21` (300000.0 µs)", section)
+        self.assertNotIn("OVER BUDGET", self.report + self.stdout)
+        self.assertIn("2 step(s) over the period on a CPU clock that counts scheduler ticks",
+                      " ".join(self.summary["verdict"]))
+        self.assertIn("2 unconfirmed over the period", self.stdout)
 
     def test_realtime_is_judged_on_the_wall_clock_against_the_deadline(self):
         rnd = random.Random(33)
@@ -560,11 +590,11 @@ class BadInput(ToolCase):
         good = write_timing_v2(self.dir / "uav_1.csv", rows, "uav", 1)
         base = "# role=ugv node={} period_ns=100000000 clock=CLOCK_MONOTONIC"
         mode = write_timing_v2(self.dir / "ugv_2.csv", lockstep_rows(rnd, 20), meta=(
-            base.format(2) + " cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=turbo"))
+            base.format(2) + " cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=turbo cpu_res_ns=100"))
         clock = write_timing_v2(self.dir / "ugv_3.csv", lockstep_rows(rnd, 20), meta=(
-            base.format(3) + " cpu_clock=CLOCK_MONOTONIC mode=lockstep"))
+            base.format(3) + " cpu_clock=CLOCK_MONOTONIC mode=lockstep cpu_res_ns=100"))
         missing = write_timing_v2(self.dir / "ugv_4.csv", lockstep_rows(rnd, 20), meta=(
-            base.format(4) + " mode=lockstep"))
+            base.format(4) + " mode=lockstep cpu_res_ns=100"))
         old_columns = write_timing(self.dir / "ugv_5.csv", clean_rows(rnd, 20), "ugv", 5,
                                    header="# fleet-timing v2")
         self.assertEqual(self.run_tool("--records", good, mode, clock, missing, old_columns), 3,

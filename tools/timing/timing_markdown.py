@@ -53,12 +53,22 @@ def us(ns):
 
 
 def pct(fraction):
+    if fraction is None:
+        return "not judged"
     value = 100 * fraction
     return f"{value:.2g} %" if 0 < value < 0.01 else f"{value:.2f} %"
 
 
-CLOCK_WORDS = {"cpu": "CPU time", "wall": "wall time"}
-MISS_RULE = {"cpu": "cpu_end_ns − cpu_start_ns > period_ns", "wall": "end_ns > deadline_ns"}
+CLOCK_WORDS = {"cpu": "CPU time", "wall": "wall time", "none": "CPU time, not judged"}
+MISS_RULE = {"cpu": "cpu_end_ns − cpu_start_ns > period_ns", "wall": "end_ns > deadline_ns",
+             "none": "none counted on a tick CPU clock"}
+UNCONFIRMED_LISTED = 20
+TICK_CLOCK_NOTE = ("its resolution cpu_res_ns is ≥ 1 ms, or unknown: such a clock charges "
+                   "whole ticks, and in a guest whose scheduler clock "
+                   "counts jiffies (User-Mode Linux, 10 ms) the host's preemption of the guest "
+                   "too, to the thread that was running; in lockstep the wall clock counts "
+                   "preemption as well, so no clock of this run times a step's own work. CPU "
+                   "time is reported; steps over the period on it are listed as unconfirmed")
 
 
 def judged_text(judged):
@@ -86,18 +96,21 @@ def _host_section(out, result):
         out.append("**No valid rows: no statistics for this role.**\n")
         return
     out.append("Judged on " + "; ".join(
-        f"**{JUDGED_TEXT[j]}**" + (" (lockstep: a preempted process only delays the simulator, "
-                                   "its wall time says nothing about the step)" if j == "cpu"
-                                   else " (real time, or a v1 record without CPU time)")
+        f"**{JUDGED_TEXT[j]}**" + {
+            "cpu": " (lockstep: a preempted process only delays the simulator, its wall time "
+                   "says nothing about the step)",
+            "wall": " (real time, or a v1 record without CPU time)",
+            "none": f" ({TICK_CLOCK_NOTE})"}[j]
         for j in h.judged) + ".\n")
     out.append("| quantity | count | min | median | p99 | p99.9 | max |")
     out.append("|---|---:|---:|---:|---:|---:|---:|")
-    out.append(f"| step duration, judged ({judged_text(h.judged)}) [µs] | "
+    out.append(f"| step duration{'' if h.judged == ('none',) else ', judged'} "
+               f"({judged_text(h.judged)}) [µs] | "
                + " | ".join(_summary_cells(h.duration_ns, us)) + " |")
     if h.judged != ("wall",):
         out.append("| wall time (end − start), reported, not judged [µs] | "
                    + " | ".join(_summary_cells(h.wall_ns, us)) + " |")
-    if h.cpu_ns is not None and h.judged != ("cpu",):
+    if h.cpu_ns is not None and "wall" in h.judged:   # the judged row is not CPU time
         out.append("| CPU time (cpu_end − cpu_start), reported [µs] | "
                    + " | ".join(_summary_cells(h.cpu_ns, us)) + " |")
     out.append("| start jitter, abs(start − ideal) [µs] | "
@@ -117,11 +130,26 @@ def _host_section(out, result):
                    + (f" and {more} more (summary.json)" if more > 0 else "") + ".")
     else:
         out.append("- The overrun column agrees with the recomputed miss on every row.")
-    d, line, step, duration, period, judged = h.worst_step
-    out.append(f"- Utilisation at the loop rate (judged duration / period): mean "
-               f"{pct(h.mean_utilisation)}, worst {pct(h.worst_utilisation)} "
-               f"(step {step}, `{d}:{line}`, {us(duration)} µs of {us(period)} µs).")
-    if h.over_budget:
+    if h.unconfirmed:
+        listed = ", ".join(f"step {step} of `{d}:{line}` ({us(cpu)} µs)"
+                           for d, line, step, cpu in h.unconfirmed[:UNCONFIRMED_LISTED])
+        more = len(h.unconfirmed) - UNCONFIRMED_LISTED
+        out.append(f"- Unconfirmed (tick CPU clock, not judged): {len(h.unconfirmed)} step(s) "
+                   f"over the period on it: {listed}"
+                   + (f" and {more} more (summary.json)" if more > 0 else "") + ".")
+    if h.worst_step is None:
+        out.append(f"- Utilisation at the loop rate (CPU time / period): mean "
+                   f"{pct(h.mean_utilisation)}; not judged.")
+        out.append("- Budget: not judged (no file of this role is on a clock that can judge it).")
+        d = None
+    else:
+        d, line, step, duration, period, judged = h.worst_step
+        out.append(f"- Utilisation at the loop rate (judged duration / period): mean "
+                   f"{pct(h.mean_utilisation)}, worst {pct(h.worst_utilisation)} "
+                   f"(step {step}, `{d}:{line}`, {us(duration)} µs of {us(period)} µs).")
+    if d is None:
+        pass
+    elif h.over_budget:
         out.append(f"- **OVER BUDGET**: the worst step took {us(duration)} µs of "
                    f"{CLOCK_WORDS[judged]}, longer than the period of {us(period)} µs: "
                    f"step {step}, `{d}:{line}`.")
@@ -280,6 +308,8 @@ def _host_dict(h):
             "duration_ns": h.duration_ns.as_dict() if h.duration_ns else None,
             "wall_ns": h.wall_ns.as_dict() if h.wall_ns else None,
             "cpu_ns": h.cpu_ns.as_dict() if h.cpu_ns else None,
+            "unconfirmed": [{"file": d, "line": line, "step": step, "cpu_ns": cpu}
+                            for d, line, step, cpu in h.unconfirmed],
             "worst_step": dict(zip(("file", "line", "step", "duration_ns", "period_ns", "judged"),
                                    h.worst_step)) if h.worst_step else None,
             "abs_jitter_ns": h.abs_jitter_ns.as_dict() if h.abs_jitter_ns else None,

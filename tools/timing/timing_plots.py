@@ -34,7 +34,8 @@ def _empty_figure(path, title, why):
 def _judged(files):
     """What the durations are: the clock(s) the files are judged on."""
     clocks = sorted({f.judged for f in files if f.usable})
-    return " and ".join({"cpu": "CPU time", "wall": "wall time, end - start"}[c] for c in clocks)
+    words = {"cpu": "CPU time", "wall": "wall time, end - start", "none": "CPU time, not judged"}
+    return " and ".join(words[c] for c in clocks)
 
 
 def _label(rec):

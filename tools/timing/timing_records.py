@@ -4,9 +4,10 @@ Two kinds, both written by the nodes' timing recorders (see README.md):
 
   fleet-timing v2   host timing records, one file per node process: wall and thread CPU time
       # fleet-timing v2
-      # role=uav node=3 period_ns=100000000 clock=CLOCK_MONOTONIC cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=lockstep
+      # role=uav node=3 period_ns=100000000 clock=CLOCK_MONOTONIC cpu_clock=CLOCK_THREAD_CPUTIME_ID mode=lockstep cpu_res_ns=250
       step,start_ns,end_ns,deadline_ns,cpu_start_ns,cpu_end_ns,overrun
-    A lockstep step is judged on its CPU time (cpu_end_ns - cpu_start_ns > period_ns), a
+    A lockstep step is judged on its CPU time (cpu_end_ns - cpu_start_ns > period_ns) when the
+    CPU clock is fine (resolution under 1 ms), and not judged when it counts scheduler ticks; a
     real-time step on the wall clock against its absolute deadline (end_ns > deadline_ns).
 
   fleet-timing v1   the same without CPU time and mode (older records): judged on the wall clock
@@ -48,7 +49,7 @@ class Format:
 TIMING = Format("timing", "# fleet-timing", "v1", ("role", "node", "period_ns", "clock"),
                 ("step", "start_ns", "end_ns", "deadline_ns", "overrun"))
 TIMING_V2 = Format("timing", "# fleet-timing", "v2",
-                   ("role", "node", "period_ns", "clock", "cpu_clock", "mode"),
+                   ("role", "node", "period_ns", "clock", "cpu_clock", "mode", "cpu_res_ns"),
                    ("step", "start_ns", "end_ns", "deadline_ns", "cpu_start_ns", "cpu_end_ns",
                     "overrun"))
 TIMING_FORMATS = (TIMING, TIMING_V2)
@@ -59,8 +60,14 @@ TIMING_CPU_CLOCK = "CLOCK_THREAD_CPUTIME_ID"
 # What a step is judged on, by the run's mode: lockstep waits for no wall clock (a preempted
 # process only delays the simulator), so its CPU time; real time, its absolute deadline.
 JUDGED_BY_MODE = {"lockstep": "cpu", "realtime": "wall"}
+# A CPU clock whose increments are this coarse or coarser counts scheduler ticks (HZ <= 1000):
+# it charges whole ticks, and where the kernel is a guest whose scheduler clock counts jiffies
+# (User-Mode Linux) the host's preemption of the guest too, to the thread that was running.
+# A lockstep record on such a clock (or of unknown resolution, 0) is reported, not judged.
+TICK_CLOCK_RES_NS = 1_000_000
 JUDGED_TEXT = {"cpu": "CPU time (CLOCK_THREAD_CPUTIME_ID) against the period",
-               "wall": "wall clock (CLOCK_MONOTONIC) against the absolute deadline"}
+               "wall": "wall clock (CLOCK_MONOTONIC) against the absolute deadline",
+               "none": "nothing: lockstep, and the CPU clock counts scheduler ticks"}
 
 
 @dataclass
@@ -86,7 +93,7 @@ class TimingRow:
     period_ns: int = 0
     cpu_start_ns: int = None    # v2 only
     cpu_end_ns: int = None
-    judged: str = "wall"        # "cpu" or "wall" (JUDGED_BY_MODE)
+    judged: str = "wall"        # "cpu", "wall" (JUDGED_BY_MODE) or "none" (tick CPU clock)
 
     @property
     def wall_ns(self):
@@ -99,16 +106,22 @@ class TimingRow:
 
     @property
     def duration_ns(self):
-        """The duration the step is judged on: CPU time (lockstep) or wall time."""
-        return self.cpu_ns if self.judged == "cpu" else self.wall_ns
+        """The duration the step is judged on: CPU time (lockstep; also when not judged) or
+        wall time."""
+        return self.wall_ns if self.judged == "wall" else self.cpu_ns
+
+    @property
+    def over_period(self):
+        """The overrun recomputed from the times on the mode's clock, as the recorder flags
+        it: CPU time over the period (lockstep), or end after the absolute deadline."""
+        if self.judged == "wall":
+            return self.end_ns > self.deadline_ns
+        return self.cpu_ns > self.period_ns
 
     @property
     def missed(self):
-        """Miss recomputed from the times, independent of the overrun column: CPU time over
-        the period (judged on CPU), or end after the absolute deadline (wall)."""
-        if self.judged == "cpu":
-            return self.cpu_ns > self.period_ns
-        return self.end_ns > self.deadline_ns
+        """A miss that counts: the overrun, unless the clock is not judged (tick CPU clock)."""
+        return self.over_period and self.judged != "none"
 
 
 @dataclass
@@ -142,7 +155,7 @@ class RecordFile:
 
     @property
     def judged(self):
-        """"cpu" or "wall": the clock this file's steps are judged on (None: header unusable)."""
+        """"cpu", "wall" or "none": what this file's steps are judged on (None: header unusable)."""
         return self.meta.get("judged")
 
     @property
@@ -218,8 +231,14 @@ def _parse_meta(text, fmt):
             if pairs["mode"] not in JUDGED_BY_MODE:
                 return None, (f"mode {_shown(pairs['mode'])} is not "
                               + " or ".join(JUDGED_BY_MODE))
+            res = pairs["cpu_res_ns"]
+            if not UINT_RE.match(res) or int(res) > INT64_MAX:
+                return None, f"cpu_res_ns {_shown(res)} is not a non-negative integer"
             meta["mode"] = pairs["mode"]
+            meta["cpu_res_ns"] = int(res)
             meta["judged"] = JUDGED_BY_MODE[pairs["mode"]]
+            if meta["judged"] == "cpu" and not 0 < int(res) < TICK_CLOCK_RES_NS:
+                meta["judged"] = "none"
     else:
         if pairs["image"] == "":
             return None, "image is empty"

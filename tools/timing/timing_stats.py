@@ -60,6 +60,8 @@ class HostStats:
     jitter_min_ns: int = None            # signed: negative = early
     jitter_max_ns: int = None
     misses: int = 0                      # recomputed: CPU time > period, or end_ns > deadline_ns
+    unconfirmed: list = field(default_factory=list)   # (display, line, step, cpu_ns): over the
+    #                                      period on a tick CPU clock, not judged
     overrun_flags: int = 0               # the recorder's overrun column
     disagreements: list = field(default_factory=list)   # (display, line, overrun, recomputed)
     mean_utilisation: float = None       # mean over steps of duration / period
@@ -97,11 +99,13 @@ def host_stats(files):
         for r in f.rows:
             stats.misses += r.missed
             stats.overrun_flags += r.overrun
-            if bool(r.overrun) != r.missed:
-                stats.disagreements.append((f.display, r.line, r.overrun, int(r.missed)))
+            if bool(r.overrun) != r.over_period:
+                stats.disagreements.append((f.display, r.line, r.overrun, int(r.over_period)))
+            if r.over_period and not r.missed:
+                stats.unconfirmed.append((f.display, r.line, r.step, r.duration_ns))
             u = Fraction(r.duration_ns, f.period_ns)
             utilisation_sum += u
-            if worst is None or u > worst[0]:
+            if f.judged != "none" and (worst is None or u > worst[0]):
                 worst = (u, (f.display, r.line, r.step, r.duration_ns, f.period_ns, f.judged))
     if not durations:
         return stats
@@ -111,8 +115,9 @@ def host_stats(files):
     stats.abs_jitter_ns = summarize([abs(j) for j in jitters])
     stats.jitter_min_ns, stats.jitter_max_ns = min(jitters), max(jitters)
     stats.mean_utilisation = float(utilisation_sum / stats.steps)
-    stats.worst_utilisation = float(worst[0])
-    stats.worst_step = worst[1]
+    if worst is not None:   # none when no file is judged
+        stats.worst_utilisation = float(worst[0])
+        stats.worst_step = worst[1]
     return stats
 
 
