@@ -4,8 +4,9 @@
 #       the small scenario over vcan (one process per node) and in one process over the
 #       loopback bus give byte-identical traces, robustness and report; the monitor finds
 #       phi1..phi4 satisfied; every UGV reaches its target; the candump log decodes with
-#       canmatrix with no CRC error; every node's step-timing records are well formed
-#       (tools/timing finds no input problem; wall-clock figures are reported, never judged).
+#       canmatrix with no CRC error; every node's step-timing records are well formed and
+#       the timing report finds no failure (exit 0: lockstep steps are judged on CPU time,
+#       or not at all on a clock that counts scheduler ticks, as User-Mode Linux's does).
 #   run_vcan_mission.sh node-killed BIN_DIR SCENARIO WORK
 #       UAV node 1 is killed 3 s in: the simulator counts its missing frames, declares it
 #       lost, stops its vehicle; the monitor reports the verdicts as unknown; the run
@@ -47,11 +48,11 @@ PY
     crc_bad=$(/usr/bin/python3 "$root/tools/dbc/candump_decode.py" "$work/vcan/bus.log" | grep -c "CRC-BAD\| ?? " || true)
     echo "bus log: $(wc -l < "$work/vcan/bus.log") frames decoded with canmatrix, $crc_bad bad"
     [ "$crc_bad" -eq 0 ] || exit 1
-    # Wall-clock step times under UML (42 sockets, 2 cores) say nothing about the code: the
-    # check is that the records are complete and well formed (exit 0 or 1, never 3 or 2).
+    # Wall-clock step times under UML (42 sockets, 2 cores) say nothing about the code, and are
+    # not judged in lockstep: a clean run's records are complete, well formed and pass (exit 0).
     "$root/tools/timing/timing_report" --records "$work/vcan/timing" --out "$work/timing_report" > "$work/timing.out"
     rc=$?
-    [ $rc -le 1 ] || { echo "FAIL: timing report exit $rc"; cat "$work/timing.out"; sed -n '1,60p' "$work/timing_report/report.md"; exit 1; }
+    [ $rc -eq 0 ] || { echo "FAIL: timing report exit $rc"; cat "$work/timing.out"; sed -n '1,60p' "$work/timing_report/report.md"; exit 1; }
     echo "timing: $(ls "$work/vcan/timing" | wc -l) record files, well formed: $(head -3 "$work/timing_report/report.md" | tail -1)"
     ;;
 node-killed)
