@@ -1,5 +1,6 @@
 # tools/timing/timing_report on synthetic record files (a Python script test; nothing to build).
 # Outputs: statistics vs an independent reference, misses, budget, icount, trace, figures.
+# Clocks: v2 records judged on the clock their mode calls for (CPU time, nothing, wall clock).
 # BadInput: truncated, out-of-order, garbage, wrong-header and empty files are reported.
 set(FLEET_TIMING_TEST ${CMAKE_CURRENT_SOURCE_DIR}/test_timing_report.py)
 set(FLEET_TIMING_TOOL ${PROJECT_SOURCE_DIR}/tools/timing/timing_report)
@@ -8,6 +9,11 @@ add_test(NAME timing_report_outputs
     COMMAND ${FLEET_PYTHON} ${FLEET_TIMING_TEST} --tool ${FLEET_TIMING_TOOL}
         --work ${CMAKE_CURRENT_BINARY_DIR}/outputs Outputs)
 set_tests_properties(timing_report_outputs PROPERTIES LABELS "mission" TIMEOUT 600)
+
+add_test(NAME timing_report_clocks
+    COMMAND ${FLEET_PYTHON} ${FLEET_TIMING_TEST} --tool ${FLEET_TIMING_TOOL}
+        --work ${CMAKE_CURRENT_BINARY_DIR}/clocks Clocks)
+set_tests_properties(timing_report_clocks PROPERTIES LABELS "mission" TIMEOUT 600)
 
 add_test(NAME timing_report_bad_input
     COMMAND ${FLEET_PYTHON} ${FLEET_TIMING_TEST} --tool ${FLEET_TIMING_TOOL}

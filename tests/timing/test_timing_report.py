@@ -4,8 +4,9 @@
   test_timing_report.py --tool PATH --work DIR [unittest arguments, e.g. Outputs or BadInput]
 
 Outputs: statistics against values computed here by plain sorting, deadline misses, budget flag
-and exit codes, icount estimate, trace.json, figures, directory input, usage errors; v2 records
-judged on the right clock (lockstep: CPU time; real time: wall clock against the deadline).
+and exit codes, icount estimate, trace.json, figures, directory input, usage errors.
+Clocks: v2 records judged on the clock their mode calls for (lockstep: CPU time, or nothing on
+a clock that counts scheduler ticks; real time: wall clock against the absolute deadline).
 BadInput: truncated, out-of-order, duplicated, garbage, wrong-header and empty files are listed
 with file:line, left out of the statistics, and give exit status 3.
 The tool is run as a program; nothing of it is imported, so the reference here is independent.
@@ -255,120 +256,6 @@ class Outputs(ToolCase):
         write_timing(ugv, ugv_rows, "ugv", 2)
         self.assertEqual(self.run_tool("--records", uav, ugv), 0, self.stdout)
 
-    def test_lockstep_is_judged_on_cpu_time(self):
-        """A clean lockstep run whose wall times are inflated by preemption: no failure."""
-        rnd = random.Random(31)
-        rows = {n: lockstep_rows(rnd, 90) for n in (0, 1)}
-        paths = [write_timing_v2(self.dir / f"ugv_{n}.csv", rows[n], "ugv", n) for n in (0, 1)]
-        wall_misses = sum(1 for n in (0, 1) for r in rows[n] if r[2] > r[3])
-        self.assertGreater(wall_misses, 50)        # the wall clock alone would fail the run
-        self.assertEqual(self.run_tool("--records", *paths, "--fail-on-miss"), 0,
-                         self.stdout + self.stderr)
-        host = self.summary["roles"]["ugv"]["host"]
-        cpu = [r[5] - r[4] for n in (0, 1) for r in rows[n]]
-        wall = [r[2] - r[1] for n in (0, 1) for r in rows[n]]
-        self.assertEqual(host["judged"], ["cpu"])
-        for key, ref in (("duration_ns", cpu), ("cpu_ns", cpu), ("wall_ns", wall)):
-            self.assertEqual(host[key]["max"], max(ref), key)
-            self.assertEqual(host[key]["median"], nearest_rank(ref, 50), key)
-        self.assertEqual(host["deadline_misses"], 0)
-        self.assertAlmostEqual(host["worst_utilisation"], max(cpu) / PERIOD_NS, places=12)
-        self.assertFalse(host["over_budget"])
-        self.assertEqual(host["overrun_disagreements"], [])
-        section = self.section("Role ugv")
-        self.assertIn("Judged on **CPU time (CLOCK_THREAD_CPUTIME_ID) against the period**",
-                      section)
-        self.assertIn(f"| wall time (end − start), reported, not judged [µs] | {len(wall)} ", section)
-        self.assertNotIn("OVER BUDGET", self.report + self.stdout)
-        self.assertIn("All fine", self.report)
-        print(f"  lockstep: {wall_misses} of {len(wall)} steps beyond the period on the wall "
-              f"clock (max {max(wall) / 1e6:.0f} ms), CPU max {max(cpu) / 1e6:.2f} ms: exit 0")
-
-    def test_lockstep_cpu_overrun_flags_and_names_the_step(self):
-        rnd = random.Random(32)
-        uav = write_timing_v2(self.dir / "uav_0.csv", lockstep_rows(rnd, 60), "uav", 0)
-        rows = lockstep_rows(rnd, 60)
-        k, s, _, d, c0, _, _ = rows[37]
-        rows[37] = (k, s, s + 260_000_000, d, c0, c0 + 250_000_000, 1)   # 250 ms of CPU
-        for i in range(38, 60):                                          # later CPU readings
-            r = rows[i]
-            rows[i] = r[:4] + (r[4] + 250_000_000, r[5] + 250_000_000, r[6])
-        ugv = write_timing_v2(self.dir / "ugv_3.csv", rows, "ugv", 3)
-        self.assertEqual(self.run_tool("--records", uav, ugv), 1, self.stdout)
-        host = self.summary["roles"]["ugv"]["host"]
-        self.assertTrue(host["over_budget"])
-        self.assertEqual(host["deadline_misses"], 1)
-        self.assertEqual(host["worst_step"]["step"], 37)
-        self.assertEqual(host["worst_step"]["line"], 3 + 38)
-        self.assertEqual(host["worst_step"]["duration_ns"], 250_000_000)
-        self.assertFalse(self.summary["roles"]["uav"]["over_budget"])
-        verdict = " ".join(self.summary["verdict"])
-        self.assertIn(f"ugv (step 37 of {ugv}: 250000.0 µs of CPU time, period 100000.0 µs)",
-                      verdict)
-        self.assertIn("**OVER BUDGET**: the worst step took 250000.0 µs of CPU time, longer than "
-                      f"the period of 100000.0 µs: step 37, `{ugv}:41`", self.section("Role ugv"))
-        self.assertIn(f"step 37 of {ugv}", self.stdout)
-        self.assertIn("OVER BUDGET", self.stdout)
-
-    def test_lockstep_on_a_tick_cpu_clock_is_not_judged(self):
-        """CPU time in whole 10 ms ticks, host preemption charged to the running thread (as
-        User-Mode Linux's clock): over-period steps are listed as unconfirmed, not failures."""
-        rnd = random.Random(34)
-        rows = lockstep_rows(rnd, 50)
-        tick = 10_000_000
-        for i, r in enumerate(rows):
-            c0 = r[4] // tick * tick
-            c1 = c0 + (r[5] - r[4]) // tick * tick + (300_000_000 if i == 17 else 0)
-            rows[i] = r[:4] + (c0 + i * 400_000_000, c1 + i * 400_000_000, int(c1 - c0 > PERIOD_NS))
-        coarse = write_timing_v2(self.dir / "monitor_0.csv", rows, "monitor", 0, cpu_res_ns=tick)
-        unknown = write_timing_v2(self.dir / "monitor_1.csv", rows, "monitor", 1, cpu_res_ns=0)
-        self.assertEqual(self.run_tool("--records", coarse, unknown, "--fail-on-miss"), 0,
-                         self.stdout)
-        host = self.summary["roles"]["monitor"]["host"]
-        self.assertEqual(host["judged"], ["none"])
-        self.assertEqual(host["deadline_misses"], 0)
-        self.assertFalse(host["over_budget"])
-        self.assertIsNone(host["worst_step"])
-        self.assertEqual([(u["file"], u["step"], u["cpu_ns"]) for u in host["unconfirmed"]],
-                         [(str(coarse), 17, 300_000_000), (str(unknown), 17, 300_000_000)])
-        section = self.section("Role monitor")
-        self.assertIn("Judged on **nothing: lockstep, and the CPU clock counts scheduler ticks**",
-                      section)
-        self.assertIn(f"step 17 of `{coarse}:21` (300000.0 µs)", section)
-        self.assertNotIn("OVER BUDGET", self.report + self.stdout)
-        self.assertIn("2 step(s) over the period on a CPU clock that counts scheduler ticks",
-                      " ".join(self.summary["verdict"]))
-        self.assertIn("2 unconfirmed over the period", self.stdout)
-
-    def test_realtime_is_judged_on_the_wall_clock_against_the_deadline(self):
-        rnd = random.Random(33)
-        rows, cpu = [], CPU_BASE_NS
-        for k, s, e, d, _ in clean_rows(rnd, 80):
-            rows.append((k, s, e, d, cpu, cpu + (e - s) // 2, int(e > d)))
-            cpu += e - s
-        for k in (10, 20, 30):                         # started 99 ms late: ends after the deadline
-            _, _, _, d, c0, _, _ = rows[k]
-            s = d - PERIOD_NS + 99_000_000
-            rows[k] = (k, s, s + 2_000_000, d, c0, c0 + 500_000, 1)
-        path = write_timing_v2(self.dir / "ugv_1.csv", rows, "ugv", 1, mode="realtime")
-        self.assertEqual(self.run_tool("--records", path), 0, self.stdout)
-        host = self.summary["roles"]["ugv"]["host"]
-        self.assertEqual(host["judged"], ["wall"])
-        self.assertEqual(host["deadline_misses"], 3)
-        self.assertEqual(host["duration_ns"]["max"], max(r[2] - r[1] for r in rows))
-        self.assertEqual(host["cpu_ns"]["max"], max(r[5] - r[4] for r in rows))
-        self.assertIn("Judged on **wall clock (CLOCK_MONOTONIC) against the absolute deadline**",
-                      self.section("Role ugv"))
-        self.assertIn("| CPU time (cpu_end − cpu_start), reported [µs] |", self.section("Role ugv"))
-        self.assertEqual(self.run_tool("--records", path, "--fail-on-miss"), 1, self.stdout)
-        # A wall-clock step longer than the period is over budget, whatever its CPU time.
-        k, s, _, d, c0, _, _ = rows[50]
-        rows[50] = (k, s, s + 150_000_000, d, c0, c0 + 1_000_000, 1)
-        write_timing_v2(path, rows, "ugv", 1, mode="realtime")
-        self.assertEqual(self.run_tool("--records", path), 1, self.stdout)
-        self.assertIn(f"ugv (step 50 of {path}: 150000.0 µs of wall time",
-                      " ".join(self.summary["verdict"]))
-
     def test_icount_estimate_is_instructions_over_cpu_hz(self):
         rnd = random.Random(8)
         counts = [rnd.randint(2_000, 90_000) for _ in range(400)]
@@ -491,6 +378,126 @@ class Outputs(ToolCase):
         for text in ("exit status", "0  all fine", "1  a role over budget", "2  usage error",
                      "3  input problems"):
             self.assertIn(text, done.stdout)
+
+
+# ----------------------------------------------------------------------------- clocks
+
+class Clocks(ToolCase):
+    """fleet-timing v2: each record judged on the clock its mode calls for."""
+
+    def test_lockstep_is_judged_on_cpu_time(self):
+        """A clean lockstep run whose wall times are inflated by preemption: no failure."""
+        rnd = random.Random(31)
+        rows = {n: lockstep_rows(rnd, 90) for n in (0, 1)}
+        paths = [write_timing_v2(self.dir / f"ugv_{n}.csv", rows[n], "ugv", n) for n in (0, 1)]
+        wall_misses = sum(1 for n in (0, 1) for r in rows[n] if r[2] > r[3])
+        self.assertGreater(wall_misses, 50)        # the wall clock alone would fail the run
+        self.assertEqual(self.run_tool("--records", *paths, "--fail-on-miss"), 0,
+                         self.stdout + self.stderr)
+        host = self.summary["roles"]["ugv"]["host"]
+        cpu = [r[5] - r[4] for n in (0, 1) for r in rows[n]]
+        wall = [r[2] - r[1] for n in (0, 1) for r in rows[n]]
+        self.assertEqual(host["judged"], ["cpu"])
+        for key, ref in (("duration_ns", cpu), ("cpu_ns", cpu), ("wall_ns", wall)):
+            self.assertEqual(host[key]["max"], max(ref), key)
+            self.assertEqual(host[key]["median"], nearest_rank(ref, 50), key)
+        self.assertEqual(host["deadline_misses"], 0)
+        self.assertAlmostEqual(host["worst_utilisation"], max(cpu) / PERIOD_NS, places=12)
+        self.assertFalse(host["over_budget"])
+        self.assertEqual(host["overrun_disagreements"], [])
+        section = self.section("Role ugv")
+        self.assertIn("Judged on **CPU time (CLOCK_THREAD_CPUTIME_ID) against the period**",
+                      section)
+        self.assertIn(f"| wall time (end − start), reported, not judged [µs] | {len(wall)} ", section)
+        self.assertNotIn("OVER BUDGET", self.report + self.stdout)
+        self.assertIn("All fine", self.report)
+        print(f"  lockstep: {wall_misses} of {len(wall)} steps beyond the period on the wall "
+              f"clock (max {max(wall) / 1e6:.0f} ms), CPU max {max(cpu) / 1e6:.2f} ms: exit 0")
+
+    def test_lockstep_cpu_overrun_flags_and_names_the_step(self):
+        rnd = random.Random(32)
+        uav = write_timing_v2(self.dir / "uav_0.csv", lockstep_rows(rnd, 60), "uav", 0)
+        rows = lockstep_rows(rnd, 60)
+        k, s, _, d, c0, _, _ = rows[37]
+        rows[37] = (k, s, s + 260_000_000, d, c0, c0 + 250_000_000, 1)   # 250 ms of CPU
+        for i in range(38, 60):                                          # later CPU readings
+            r = rows[i]
+            rows[i] = r[:4] + (r[4] + 250_000_000, r[5] + 250_000_000, r[6])
+        ugv = write_timing_v2(self.dir / "ugv_3.csv", rows, "ugv", 3)
+        self.assertEqual(self.run_tool("--records", uav, ugv), 1, self.stdout)
+        host = self.summary["roles"]["ugv"]["host"]
+        self.assertTrue(host["over_budget"])
+        self.assertEqual(host["deadline_misses"], 1)
+        self.assertEqual(host["worst_step"]["step"], 37)
+        self.assertEqual(host["worst_step"]["line"], 3 + 38)
+        self.assertEqual(host["worst_step"]["duration_ns"], 250_000_000)
+        self.assertFalse(self.summary["roles"]["uav"]["over_budget"])
+        verdict = " ".join(self.summary["verdict"])
+        self.assertIn(f"ugv (step 37 of {ugv}: 250000.0 µs of CPU time, period 100000.0 µs)",
+                      verdict)
+        self.assertIn("**OVER BUDGET**: the worst step took 250000.0 µs of CPU time, longer than "
+                      f"the period of 100000.0 µs: step 37, `{ugv}:41`", self.section("Role ugv"))
+        self.assertIn(f"step 37 of {ugv}", self.stdout)
+        self.assertIn("OVER BUDGET", self.stdout)
+
+    def test_lockstep_on_a_tick_cpu_clock_is_not_judged(self):
+        """CPU time in whole 10 ms ticks, host preemption charged to the running thread (as
+        User-Mode Linux's clock): over-period steps are listed as unconfirmed, not failures."""
+        rnd = random.Random(34)
+        rows = lockstep_rows(rnd, 50)
+        tick = 10_000_000
+        for i, r in enumerate(rows):
+            c0 = r[4] // tick * tick
+            c1 = c0 + (r[5] - r[4]) // tick * tick + (300_000_000 if i == 17 else 0)
+            rows[i] = r[:4] + (c0 + i * 400_000_000, c1 + i * 400_000_000, int(c1 - c0 > PERIOD_NS))
+        coarse = write_timing_v2(self.dir / "monitor_0.csv", rows, "monitor", 0, cpu_res_ns=tick)
+        unknown = write_timing_v2(self.dir / "monitor_1.csv", rows, "monitor", 1, cpu_res_ns=0)
+        self.assertEqual(self.run_tool("--records", coarse, unknown, "--fail-on-miss"), 0,
+                         self.stdout)
+        host = self.summary["roles"]["monitor"]["host"]
+        self.assertEqual(host["judged"], ["none"])
+        self.assertEqual(host["deadline_misses"], 0)
+        self.assertFalse(host["over_budget"])
+        self.assertIsNone(host["worst_step"])
+        self.assertEqual([(u["file"], u["step"], u["cpu_ns"]) for u in host["unconfirmed"]],
+                         [(str(coarse), 17, 300_000_000), (str(unknown), 17, 300_000_000)])
+        section = self.section("Role monitor")
+        self.assertIn("Judged on **nothing: lockstep, and the CPU clock counts scheduler ticks**",
+                      section)
+        self.assertIn(f"step 17 of `{coarse}:21` (300000.0 µs)", section)
+        self.assertNotIn("OVER BUDGET", self.report + self.stdout)
+        self.assertIn("2 step(s) over the period on a CPU clock that counts scheduler ticks",
+                      " ".join(self.summary["verdict"]))
+        self.assertIn("2 unconfirmed over the period", self.stdout)
+
+    def test_realtime_is_judged_on_the_wall_clock_against_the_deadline(self):
+        rnd = random.Random(33)
+        rows, cpu = [], CPU_BASE_NS
+        for k, s, e, d, _ in clean_rows(rnd, 80):
+            rows.append((k, s, e, d, cpu, cpu + (e - s) // 2, int(e > d)))
+            cpu += e - s
+        for k in (10, 20, 30):                         # started 99 ms late: ends after the deadline
+            _, _, _, d, c0, _, _ = rows[k]
+            s = d - PERIOD_NS + 99_000_000
+            rows[k] = (k, s, s + 2_000_000, d, c0, c0 + 500_000, 1)
+        path = write_timing_v2(self.dir / "ugv_1.csv", rows, "ugv", 1, mode="realtime")
+        self.assertEqual(self.run_tool("--records", path), 0, self.stdout)
+        host = self.summary["roles"]["ugv"]["host"]
+        self.assertEqual(host["judged"], ["wall"])
+        self.assertEqual(host["deadline_misses"], 3)
+        self.assertEqual(host["duration_ns"]["max"], max(r[2] - r[1] for r in rows))
+        self.assertEqual(host["cpu_ns"]["max"], max(r[5] - r[4] for r in rows))
+        self.assertIn("Judged on **wall clock (CLOCK_MONOTONIC) against the absolute deadline**",
+                      self.section("Role ugv"))
+        self.assertIn("| CPU time (cpu_end − cpu_start), reported [µs] |", self.section("Role ugv"))
+        self.assertEqual(self.run_tool("--records", path, "--fail-on-miss"), 1, self.stdout)
+        # A wall-clock step longer than the period is over budget, whatever its CPU time.
+        k, s, _, d, c0, _, _ = rows[50]
+        rows[50] = (k, s, s + 150_000_000, d, c0, c0 + 1_000_000, 1)
+        write_timing_v2(path, rows, "ugv", 1, mode="realtime")
+        self.assertEqual(self.run_tool("--records", path), 1, self.stdout)
+        self.assertIn(f"ugv (step 50 of {path}: 150000.0 µs of wall time",
+                      " ".join(self.summary["verdict"]))
 
 
 # ----------------------------------------------------------------------------- bad input
