@@ -231,6 +231,7 @@ def render_markdown(a):
         h, c = r.host, r.icount
         periods = sorted(set((h.periods_ns if h else ()) + (c.periods_ns if c else ())))
         has_host = h is not None and h.duration_ns is not None
+        budget_ok = "not judged" if has_host and h.worst_step is None and c is None else "ok"
         icount_max = (f"{c.estimate_s(c.instructions.max) * 1e6:.3f}"
                       if c is not None and c.instructions is not None else "—")
         out.append(f"| [{r.role}](#role-{r.role}) | {len(h.files) if h else 0} | "
@@ -240,7 +241,7 @@ def render_markdown(a):
                    f"{us(h.duration_ns.max) if has_host else '—'} | "
                    f"{pct(h.worst_utilisation) if has_host else '—'} | "
                    f"{h.misses if has_host else '—'} | {icount_max} | "
-                   f"{'**OVER BUDGET**' if r.over_budget else 'ok'} |")
+                   f"{'**OVER BUDGET**' if r.over_budget else budget_ok} |")
     out.append("")
     out.append("## Method\n")
     out.append("- Each step is judged on the clock its run's mode calls for: a lockstep step "
