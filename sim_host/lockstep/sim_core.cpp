@@ -6,23 +6,6 @@ namespace fleet::sim {
 
 using core::CodecStatus;
 
-namespace {
-const char* verdict_name(std::uint8_t v) {
-    switch (v) {
-        case 1: return "satisfied";
-        case 2: return "violated";
-        case 3: return "unknown";
-        default: return "open";
-    }
-}
-
-double unbounded(double v) {  // the CAN field's ends mean "unbounded"
-    if (v <= -499.999) return -INFINITY;
-    if (v >= 499.999) return INFINITY;
-    return v;
-}
-}  // namespace
-
 SimCore::SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* traces, BusLog* bus_log)
     : scenario_(scenario),
       port_(port),
@@ -34,6 +17,7 @@ SimCore::SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* trac
       signal_tx_(static_cast<std::size_t>(scenario.uavs)),
       obstacle_tx_(static_cast<std::size_t>(scenario.uavs)),
       motion_tx_(static_cast<std::size_t>(scenario.uavs)),
+      monitor_trace_(traces, scenario.advice.formula, scenario.ugvs, rejects_),
       uav_answered_(static_cast<std::size_t>(scenario.uavs), -1),
       ugv_answered_(static_cast<std::size_t>(scenario.ugvs), -1),
       uav_missed_(static_cast<std::size_t>(scenario.uavs), 0),
@@ -50,10 +34,7 @@ SimCore::SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* trac
     handoff_in_.limit_instances(uavs);
     ugv_setpoint_in_.limit_instances(ugvs);
     ugv_status_in_.limit_instances(ugvs);
-    advice_in_.limit_instances(ugvs);
     target_in_.limit_instances(ugvs);
-    robustness_in_.limit_instances(0);  // until expect_monitor() names the formulas
-    members_in_.limit_instances(0);
 }
 
 std::uint8_t SimCore::phase(int tick) const {
@@ -136,6 +117,7 @@ void SimCore::send_sync(int tick) {
 
 void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
     if (bus_log_ != nullptr) bus_log_->record(t, f);
+    if (t > now_ns_) now_ns_ = t;  // what it sends later in the tick is logged no earlier (monotonic bus.log)
     const auto echo_ok = [this](std::uint8_t echo, std::vector<int>& answered, std::size_t i) {
         if (echo == static_cast<std::uint8_t>(current_tick_ & 0xFF)) {
             answered[i] = current_tick_;
@@ -168,8 +150,7 @@ void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
         }
     } else if (ugv_status_in_.owns(f)) {
         ugv_status_in_.offer(f, rejects_);
-    } else if (robustness_in_.owns(f) || verdict_in_.owns(f) || members_in_.owns(f) || advice_in_.owns(f) ||
-               target_in_.owns(f)) {
+    } else if (MonitorTrace::owns(f) || target_in_.owns(f)) {
         record_monitor_frame(f);
     } else if (monitor_status_in_.owns(f)) {
         if (monitor_status_in_.offer(f, rejects_) == CodecStatus::Ok) monitor_answered_ = current_tick_;
@@ -178,34 +159,7 @@ void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
 }
 
 void SimCore::record_monitor_frame(const hal::CanFrame& f) {
-    const auto name = [this](std::uint32_t k) {
-        return k < formula_names_.size() ? formula_names_[k].c_str() : "formula";
-    };
-    // The monitor runs one tick behind: after SYNC(k) it reports sample k - 1.
-    const double sample_t = time_s(current_tick_ - 1);
-    if (robustness_in_.owns(f)) {
-        const std::uint32_t k = f.id - can::MonRobustness::kBaseId;
-        if (robustness_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
-        const can::MonRobustness& m = robustness_in_.latest(static_cast<std::uint8_t>(k));
-        traces_->robustness(sample_t, name(k), -1, unbounded(m.rob_lower_m), unbounded(m.rob_upper_m),
-                            verdict_name(m.verdict));
-    } else if (members_in_.owns(f)) {
-        const std::uint32_t k = f.id - can::MonMembers::kBaseId;
-        if (members_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
-        // The advice formula's members come every tick in MON_Advice: not twice.
-        if (name(k) == scenario_.advice.formula) return;
-        const can::MonMembers& m = members_in_.latest(static_cast<std::uint8_t>(k));
-        const float values[3] = {m.value0_m, m.value1_m, m.value2_m};
-        for (std::uint8_t j = 0; j < m.count && j < 3; ++j) {
-            const double lo = values[j] <= -163.83f ? -INFINITY : values[j];
-            traces_->robustness(sample_t, name(k), m.first_member + j, lo, m.exact ? lo : INFINITY, "open");
-        }
-    } else if (advice_in_.owns(f)) {
-        const std::uint32_t b = f.id - can::MonAdvice::kBaseId;
-        if (advice_in_.offer(f, rejects_) != CodecStatus::Ok || traces_ == nullptr) return;
-        const can::MonAdvice& m = advice_in_.latest(static_cast<std::uint8_t>(b));
-        traces_->robustness(sample_t, scenario_.advice.formula.c_str(), static_cast<int>(b), m.rho_m, m.rho_m, "open");
-    } else if (target_in_.owns(f)) {
+    if (target_in_.owns(f)) {
         const std::uint32_t b = f.id - can::MonTarget::kBaseId;
         if (target_in_.offer(f, rejects_) != CodecStatus::Ok || b >= ugv_target_x_.size()) return;
         const can::MonTarget& m = target_in_.latest(static_cast<std::uint8_t>(b));
@@ -219,26 +173,13 @@ void SimCore::record_monitor_frame(const hal::CanFrame& f) {
         }
         ugv_target_x_[b] = m.target_x_m;
         ugv_target_y_[b] = m.target_y_m;
-    } else {
-        // A formula the spec does not have is forged: refused before it touches the sequence.
-        const auto known = [this](const can::MonVerdict& v) {
-            return v.formula < formula_names_.size() ? CodecStatus::Ok : CodecStatus::UnknownSender;
-        };
-        if (verdict_in_.offer(f, rejects_, known) != CodecStatus::Ok || traces_ == nullptr) return;
-        const can::MonVerdict& m = verdict_in_.latest(0);
-        traces_->report(name(m.formula), unbounded(m.robustness_m), verdict_name(m.verdict),
-                        m.agent == 63 ? -1 : m.agent, m.decided_at_s);
+        return;
     }
+    // The monitor runs one tick behind: after SYNC(k) it reports sample k - 1.
+    monitor_trace_.on_frame(f, time_s(current_tick_ - 1));
 }
 
-void SimCore::report_interrupted() {
-    if (traces_ == nullptr || verdict_in_.has(0)) return;  // the monitor's own report came
-    for (std::size_t k = 0; k < formula_names_.size() && k < can::MonRobustness::kInstances; ++k) {
-        const auto f = static_cast<std::uint8_t>(k);
-        const double rho = robustness_in_.has(f) ? unbounded(robustness_in_.latest(f).rob_lower_m) : -INFINITY;
-        traces_->report(formula_names_[k].c_str(), rho, "unknown", -1, NAN);
-    }
-}
+void SimCore::report_interrupted() { monitor_trace_.report_interrupted(); }
 
 bool SimCore::outputs_complete(int tick) const {
     if (monitor_present_ && !monitor_lost() && monitor_answered_ != tick) return false;

@@ -19,6 +19,7 @@
 #include "fleet_can/codecs.hpp"
 #include "hal/can_port.hpp"
 #include "scenario/scenario.hpp"
+#include "trace/monitor_trace.hpp"
 #include "trace/trace_writer.hpp"
 #include "world/world.hpp"
 
@@ -50,9 +51,7 @@ public:
         formula_names_ = formula_names;
         monitor_present_ = true;
         // Frames of formulas the spec does not have are forged: rejected, never a report row.
-        const auto n = static_cast<std::uint8_t>(formula_names.size() < 255 ? formula_names.size() : 255);
-        robustness_in_.limit_instances(n);
-        members_in_.limit_instances(n);
+        monitor_trace_.set_formulas(formula_names);
     }
     bool monitor_lost() const { return monitor_missed_ >= kDeadAfterMisses; }
     /// A run stopped before the monitor's final report (Ctrl-C): report.csv gets one row per
@@ -99,13 +98,10 @@ private:
     core::Inbox<can::UavCentroid> centroid_in_;
     core::Inbox<can::UavHandoff> handoff_in_;
     core::Inbox<can::UgvStatus> ugv_status_in_;
-    core::Inbox<can::MonRobustness> robustness_in_;
-    core::Inbox<can::MonMembers> members_in_;
-    core::Inbox<can::MonAdvice> advice_in_;
     core::Inbox<can::MonTarget> target_in_;
-    core::Inbox<can::MonVerdict> verdict_in_;
     core::Inbox<can::MonStatus> monitor_status_in_;
     core::RejectCounters rejects_;
+    MonitorTrace monitor_trace_;  ///< robustness.csv and report.csv from the monitor's frames
 
     std::vector<int> uav_answered_, ugv_answered_;  ///< tick of the last setpoint heard, -1 none
     std::vector<int> uav_missed_, ugv_missed_;      ///< consecutive ticks without a setpoint

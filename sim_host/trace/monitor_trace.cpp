@@ -1,0 +1,94 @@
+#include "trace/monitor_trace.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fleet::sim {
+
+using core::CodecStatus;
+
+const char* verdict_name(std::uint8_t v) {
+    switch (v) {
+        case 1: return "satisfied";
+        case 2: return "violated";
+        case 3: return "unknown";
+        default: return "open";
+    }
+}
+
+double unbounded_m(double v) {
+    if (v <= -499.999) return -INFINITY;
+    if (v >= 499.999) return INFINITY;
+    return v;
+}
+
+MonitorTrace::MonitorTrace(TraceWriter* traces, std::string advice_formula, int ugvs, core::RejectCounters& rejects)
+    : traces_(traces), advice_formula_(std::move(advice_formula)), rejects_(rejects) {
+    advice_in_.limit_instances(static_cast<std::uint8_t>(ugvs));
+    robustness_in_.limit_instances(0);  // until set_formulas() names the formulas
+    members_in_.limit_instances(0);
+}
+
+void MonitorTrace::set_formulas(const std::vector<std::string>& names) {
+    names_ = names;
+    const auto n = static_cast<std::uint8_t>(names.size() < 255 ? names.size() : 255);
+    robustness_in_.limit_instances(n);
+    members_in_.limit_instances(n);
+}
+
+bool MonitorTrace::owns(const hal::CanFrame& f) {
+    return core::Inbox<can::MonRobustness>::owns(f) || core::Inbox<can::MonMembers>::owns(f) ||
+           core::Inbox<can::MonAdvice>::owns(f) || core::Inbox<can::MonVerdict>::owns(f);
+}
+
+bool MonitorTrace::kept(const std::string& formula) const {
+    return traces_ != nullptr && (keep_.empty() || std::find(keep_.begin(), keep_.end(), formula) != keep_.end());
+}
+
+void MonitorTrace::on_frame(const hal::CanFrame& f, double sample_t) {
+    if (robustness_in_.owns(f)) {
+        const std::uint32_t k = f.id - can::MonRobustness::kBaseId;
+        if (robustness_in_.offer(f, rejects_) != CodecStatus::Ok || !kept(name(k))) return;
+        const can::MonRobustness& m = robustness_in_.latest(static_cast<std::uint8_t>(k));
+        traces_->robustness(sample_t, name(k), -1, unbounded_m(m.rob_lower_m), unbounded_m(m.rob_upper_m),
+                            verdict_name(m.verdict));
+    } else if (members_in_.owns(f)) {
+        const std::uint32_t k = f.id - can::MonMembers::kBaseId;
+        if (members_in_.offer(f, rejects_) != CodecStatus::Ok || !kept(name(k))) return;
+        // The advice formula's members come every tick in MON_Advice: not twice.
+        if (name(k) == advice_formula_) return;
+        const can::MonMembers& m = members_in_.latest(static_cast<std::uint8_t>(k));
+        const float values[3] = {m.value0_m, m.value1_m, m.value2_m};
+        for (std::uint8_t j = 0; j < m.count && j < 3; ++j) {
+            const double lo = values[j] <= -163.83f ? -INFINITY : values[j];
+            traces_->robustness(sample_t, name(k), m.first_member + j, lo, m.exact ? lo : INFINITY, "open");
+        }
+    } else if (advice_in_.owns(f)) {
+        const std::uint32_t b = f.id - can::MonAdvice::kBaseId;
+        if (advice_in_.offer(f, rejects_) != CodecStatus::Ok || !kept(advice_formula_)) return;
+        const can::MonAdvice& m = advice_in_.latest(static_cast<std::uint8_t>(b));
+        traces_->robustness(sample_t, advice_formula_.c_str(), static_cast<int>(b), m.rho_m, m.rho_m, "open");
+    } else if (verdict_in_.owns(f)) {
+        // A formula the spec does not have is forged: refused before it touches the sequence.
+        const auto known = [this](const can::MonVerdict& v) {
+            return v.formula < names_.size() ? CodecStatus::Ok : CodecStatus::UnknownSender;
+        };
+        if (verdict_in_.offer(f, rejects_, known) != CodecStatus::Ok) return;
+        const can::MonVerdict& m = verdict_in_.latest(0);
+        if (!kept(name(m.formula))) return;
+        traces_->report(name(m.formula), unbounded_m(m.robustness_m), verdict_name(m.verdict),
+                        m.agent == 63 ? -1 : m.agent, m.decided_at_s);
+    }
+}
+
+void MonitorTrace::report_interrupted() {
+    if (traces_ == nullptr || verdict_in_.has(0)) return;  // the monitor's own report came
+    for (std::size_t k = 0; k < names_.size() && k < can::MonRobustness::kInstances; ++k) {
+        const auto f = static_cast<std::uint8_t>(k);
+        if (!kept(names_[k])) continue;
+        const double rho = robustness_in_.has(f) ? unbounded_m(robustness_in_.latest(f).rob_lower_m) : -INFINITY;
+        traces_->report(names_[k].c_str(), rho, "unknown", -1, NAN);
+    }
+}
+
+}  // namespace fleet::sim

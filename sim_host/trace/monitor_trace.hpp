@@ -1,0 +1,54 @@
+#pragma once
+// The monitor's frames as rows of robustness.csv and report.csv (tools/plots/README.md):
+// MON_Robustness (aggregate bounds), MON_Members and MON_Advice (per-agent values) and
+// MON_Verdict (the final report). One reader for the live bus (SimCore) and for a monitor
+// re-run over a recorded log (replay/), so both write the same rows.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/inbox.hpp"
+#include "fleet_can/codecs.hpp"
+#include "hal/can_frame.hpp"
+#include "trace/trace_writer.hpp"
+
+namespace fleet::sim {
+
+class MonitorTrace {
+public:
+    /// traces may be null (frames are still checked and counted in `rejects`).
+    MonitorTrace(TraceWriter* traces, std::string advice_formula, int ugvs, core::RejectCounters& rejects);
+
+    /// The spec's formula names in spec order (the CAN Formula field). Frames of formulas
+    /// beyond them are forged: rejected, never a row.
+    void set_formulas(const std::vector<std::string>& names);
+    /// Rows only for these formula names (empty: every formula). Frames are checked as before.
+    void keep_only(const std::vector<std::string>& names) { keep_ = names; }
+
+    static bool owns(const hal::CanFrame& f);
+    /// One monitor frame reporting the sample at sample_t_s (the monitor runs one tick behind).
+    void on_frame(const hal::CanFrame& f, double sample_t_s);
+    /// No MON_Verdict came (run stopped early): one report row per formula with the last
+    /// published lower bound and verdict "unknown", so report.csv is complete.
+    void report_interrupted();
+    bool has_report() const { return verdict_in_.has(0); }
+
+private:
+    const char* name(std::uint32_t k) const { return k < names_.size() ? names_[k].c_str() : "formula"; }
+    bool kept(const std::string& formula) const;
+
+    TraceWriter* traces_;
+    std::string advice_formula_;
+    core::RejectCounters& rejects_;
+    std::vector<std::string> names_, keep_;
+    core::Inbox<can::MonRobustness> robustness_in_;
+    core::Inbox<can::MonMembers> members_in_;
+    core::Inbox<can::MonAdvice> advice_in_;
+    core::Inbox<can::MonVerdict> verdict_in_;
+};
+
+/// A MON_* field's ends mean "unbounded" (±500 m).
+double unbounded_m(double v);
+const char* verdict_name(std::uint8_t v);
+
+}  // namespace fleet::sim
