@@ -13,6 +13,7 @@ add_library(fleet_sim_core STATIC
     security/key_file.cpp
     world/world.cpp
     trace/trace_writer.cpp
+    trace/monitor_trace.cpp
     lockstep/sim_core.cpp
     inproc/inproc_mission.cpp)
 target_include_directories(fleet_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,9 +31,18 @@ target_link_libraries(fleet_sim PRIVATE fleet_sim_core fleet_hal_linux)
 add_executable(fleet_node apps/fleet_node.cpp)
 target_link_libraries(fleet_node PRIVATE fleet_sim_core fleet_hal_linux)
 add_executable(fleet_monitor apps/fleet_monitor.cpp)
-target_link_libraries(fleet_monitor PRIVATE fleet_sim_core fleet_hal_linux)
+target_link_libraries(fleet_monitor PRIVATE fleet_sim_core fleet_replay fleet_hal_linux)
 
 # Monte Carlo: seeded in-process missions in parallel, the paper's Tables 1 and 2.
 find_package(Threads REQUIRED)
 add_executable(fleet_monte_carlo apps/fleet_monte_carlo.cpp)
 target_link_libraries(fleet_monte_carlo PRIVATE fleet_sim_core Threads::Threads)
+
+# Offline monitoring of a recorded bus (fleet_monitor --replay).
+add_library(fleet_replay STATIC
+    replay/bus_log_reader.cpp
+    replay/monitor_replay.cpp
+    replay/replay_command.cpp)
+target_include_directories(fleet_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fleet_replay PUBLIC fleet_sim_core)
+target_compile_options(fleet_replay PRIVATE -Wall -Wextra -Wshadow)

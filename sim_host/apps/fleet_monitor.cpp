@@ -1,7 +1,9 @@
 // fleet_monitor --scenario FILE [--spec specs/phi.sastl] [--iface vcan0] [--ready-file PATH]
 //               [--timing FILE] [--realtime]
+// fleet_monitor --replay BUS_LOG --scenario FILE --out DIR [--spec FILE] [--formulas a,b] [--strict]
 // The SaSTL monitor node as its own process on a SocketCAN bus (hears every frame);
-// exits after its final report. --timing and --realtime as for fleet_node.
+// exits after its final report. --timing and --realtime as for fleet_node. With --replay, the
+// same node over a recorded candump -L log instead (replay/replay_command.hpp).
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -13,11 +15,13 @@
 #include "apps/node_params.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
+#include "replay/replay_command.hpp"
 #include "scenario/mission_spec.hpp"
 
 int main(int argc, char** argv) {
     using namespace fleet;
     const sim::CliArgs args(argc, argv);
+    if (args.has("--replay")) return sim::replay_monitor_command(args);
     const std::string scenario_path = args.get("--scenario");
     const std::string spec_path = args.get("--spec", (std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl").c_str());
     sim::Scenario s;
