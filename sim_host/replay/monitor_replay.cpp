@@ -57,14 +57,17 @@ void MonitorReplay::feed(const LogFrame& lf) {
         if (can::decode(f, s, instance) == core::CodecStatus::Ok) {
             counters_.last_sync_tick = s.tick;
             ++counters_.syncs;
+            if (transcribe_) unanswered_syncs_.push_back(s.tick);
         }
     }
     if (is_monitor_frame(f)) {
         ++counters_.recorded_monitor_frames;
-        if (transcribe_ && MonitorTrace::owns(f)) {
-            const double t = (static_cast<double>(counters_.last_sync_tick) - 1.0) * scenario_.tick_period_ms / 1000.0;
-            trace_.on_frame(f, t);
-        }
+        if (!transcribe_) return;
+        // The recorded monitor answered the SYNCs in order, each answer ending with MON_Status;
+        // on a bus that did not wait for it (canplayer) an answer may come after later SYNCs.
+        const std::uint32_t tick = unanswered_syncs_.empty() ? counters_.last_sync_tick : unanswered_syncs_.front();
+        if (MonitorTrace::owns(f)) trace_.on_frame(f, (static_cast<double>(tick) - 1.0) * scenario_.tick_period_ms / 1000.0);
+        if (core::Inbox<can::MonStatus>::owns(f) && !unanswered_syncs_.empty()) unanswered_syncs_.pop_front();
         return;
     }
     if (transcribe_) return;

@@ -4,8 +4,11 @@
 // what the node sends becomes rows of robustness.csv and report.csv through MonitorTrace,
 // as SimCore writes them in a live run. The log's own MON_* frames are the recorded
 // monitor's answers: skipped (a node never hears its own frames), or, in transcribe mode,
-// turned into the rows instead (what the recorded monitor said, no engine).
+// turned into the rows instead (what the recorded monitor said, no engine). Transcribed
+// frames belong to the oldest SYNC the recorded monitor has not closed with its MON_Status
+// yet, so a monitor that fell behind a bus that did not wait for it is read right.
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -78,6 +81,7 @@ private:
     core::RejectCounters trace_rejects_;
     MonitorTrace trace_;
     ReplayCounters counters_;
+    std::deque<std::uint32_t> unanswered_syncs_;  ///< transcribe: SYNC ticks whose MON_Status has not come yet
 };
 
 }  // namespace fleet::sim
