@@ -241,7 +241,8 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
         return false;
     }
     Scenario s;
-    r.only(root, "", {"name", "description", "seed", "uavs", "ugvs", "tick_period_ms", "t_c_s", "t_f_s", "epsilon_m",
+    // "$schema": an editor's pointer to scenario.schema.json, nothing the mission reads.
+    r.only(root, "", {"$schema", "name", "description", "seed", "uavs", "ugvs", "tick_period_ms", "t_c_s", "t_f_s", "epsilon_m",
                       "base", "uav_start", "ugv_start", "signals", "obstacles", "coverage", "planner", "monitor",
                       "noise", "node_timeout_ms"});
     r.string(root, "", "name", s.name, true);

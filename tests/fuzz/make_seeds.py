@@ -120,6 +120,8 @@ def node_seeds(out, frames, tc, tf):
 
 def scenario_seeds(out):
     for p in sorted((ROOT / "sim_host/scenarios").glob("*.json")):
+        if p.name.endswith(".schema.json"):  # the JSON Schema, not a scenario
+            continue
         write(out, "fuzz_scenario", p.name, p.read_bytes())
 
 

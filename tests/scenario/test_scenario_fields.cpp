@@ -230,6 +230,7 @@ TEST(ScenarioFields, ShippedScenariosLoad) {
     int loaded = 0;
     for (const auto& entry : std::filesystem::directory_iterator(FLEET_SCENARIO_DIR)) {
         if (entry.path().extension() != ".json") continue;
+        if (entry.path().filename() == "scenario.schema.json") continue;  // the JSON Schema of the others
         Scenario s;
         std::string error;
         CHECK_TEXT(load_scenario(entry.path().string(), s, error), error.c_str());
