@@ -218,12 +218,17 @@ def read_scenario(path):
     return scenario
 
 
-def load_mission(out_dir):
+def load_mission(out_dir, monitor_only=False):
+    """monitor_only: scenario.json, robustness.csv and report.csv (fleet_monitor --replay's
+    outputs); the vehicle traces are empty."""
     out_dir = Path(out_dir)
     if not out_dir.is_dir():
         raise MissionInputError(f"{out_dir}: not a directory")
     scenario = read_scenario(out_dir / "scenario.json")
-    tables = {name: read_csv(out_dir / name, columns) for name, columns in CSV_FILES.items()}
+    vehicles = ("uav_trace.csv", "ugv_trace.csv")
+    tables = {name: {c: _column_array([], kind) for c, kind in columns.items()}
+              if monitor_only and name in vehicles else read_csv(out_dir / name, columns)
+              for name, columns in CSV_FILES.items()}
     for name, columns in OPTIONAL_CSV_FILES.items():
         path = out_dir / name
         tables[name] = read_csv(path, columns, allow_empty=True) if path.exists() else \

@@ -2,11 +2,15 @@
 """Draws the paper's Figs. 2-5 and a one-page Markdown summary from a mission output folder.
 
   mission_figures.py OUT_DIR
+  mission_figures.py --fig5 OUT_DIR
+
 
 Reads OUT_DIR/scenario.json, uav_trace.csv, ugv_trace.csv, robustness.csv, report.csv and,
 when present, target_corrections.csv; writes OUT_DIR/fig2_voronoi.png, fig2_density_3d.png,
 fig3_trajectories.png, fig4_ugv_paths.png, fig5_robustness.png and summary.md. Exits with
 status 1 and a message naming the file (and line) when an input is missing or malformed.
+With --fig5 only Fig. 5, from scenario.json, robustness.csv and report.csv (what
+fleet_monitor --replay writes).
 """
 import math
 import sys
@@ -663,14 +667,20 @@ def write_summary(mission, out_dir):
 
 
 def main(argv):
+    fig5_only = len(argv) == 3 and argv[1] == "--fig5"
+    if fig5_only:
+        argv = [argv[0], argv[2]]
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
     try:
-        mission = load_mission(argv[1])
+        mission = load_mission(argv[1], monitor_only=fig5_only)
     except MissionInputError as e:
         print(f"mission_figures: {e}", file=sys.stderr)
         return 1
+    if fig5_only:
+        figure5(mission, argv[1])
+        return 0
     for draw in (figure2, figure2_density_3d, figure3, figure4, figure5):
         draw(mission, argv[1])
     write_summary(mission, argv[1])

@@ -95,6 +95,23 @@ else
     fail "old form refused: $message"
 fi
 
+monitor_only="$work/monitor_only"  # what fleet_monitor --replay writes
+mkdir "$monitor_only"
+cp "$mission/scenario.json" "$mission/robustness.csv" "$mission/report.csv" "$monitor_only/"
+if message="$("$python" "$here/mission_figures.py" --fig5 "$monitor_only" 2>&1)"; then
+    [[ -s "$monitor_only/fig5_robustness.png" && $(ls "$monitor_only" | wc -l) -eq 4 ]] \
+        && pass "--fig5: Fig. 5 alone from scenario.json, robustness.csv and report.csv" \
+        || fail "--fig5: expected fig5_robustness.png and nothing else, got $(ls "$monitor_only")"
+else
+    fail "--fig5 refused the monitor's outputs: $message"
+fi
+rm "$monitor_only/report.csv"
+if message="$("$python" "$here/mission_figures.py" --fig5 "$monitor_only" 2>&1)"; then
+    fail "--fig5 accepted a folder without report.csv"
+else
+    grep -q "report.csv" <<<"$message" && pass "--fig5 refused: $message" || fail "--fig5 refused without naming report.csv: $message"
+fi
+
 missing="$work/missing"
 cp -r "$mission" "$missing"
 rm "$missing/report.csv"
