@@ -41,16 +41,18 @@ int fail(const std::string& message) {
 }
 
 // Outputs are written into DIR/.replay-partial and moved into DIR only when the replay ran
-// to the end: a failed replay leaves DIR as it was.
+// to the end: a failed replay leaves DIR as it was (a DIR it created is removed again).
 class Staging {
 public:
     explicit Staging(const fs::path& out) : out_(out), dir_(out / ".replay-partial") {}
     ~Staging() {
         std::error_code ec;
         fs::remove_all(dir_, ec);
+        if (created_ && !published_) fs::remove(out_, ec);  // only if still empty
     }
     bool create(std::string& error) {
         std::error_code ec;
+        created_ = !fs::exists(out_, ec);
         fs::create_directories(out_, ec);
         if (!ec) fs::remove_all(dir_, ec);
         if (!ec) fs::create_directory(dir_, ec);
@@ -67,11 +69,13 @@ public:
                 return false;
             }
         }
+        published_ = true;
         return true;
     }
 
 private:
     fs::path out_, dir_;
+    bool created_ = false, published_ = false;
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 // (reported and counted, or with --strict refused with nothing written).
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -146,10 +147,7 @@ TEST(MonitorReplay, UnknownFormulaOrMissingInputsWriteNothing) {
     write(out + "/text.log", "this is not\na candump log\n");
     LONGS_EQUAL(2, replay(out + "/text.log", out + "/c"));  // not one SIM_Sync: not a mission
     LONGS_EQUAL(2, replay(live_run() + "/bus.log", live_run()));  // would replace the live rows
-    for (const char* d : {"/a", "/b", "/c"}) {
-        CHECK(!exists(out + d + "/report.csv"));
-        CHECK(!exists(out + d + "/robustness.csv"));
-    }
+    for (const char* d : {"/a", "/b", "/c"}) CHECK_TEXT(!std::filesystem::exists(out + d), d);  // not even the folder
 }
 
 TEST(MonitorReplay, BadLinesAreCountedAndTheRunCompletes) {
