@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
             core.on_frame(f, clock.now_ns());
         }
     }
-    if (fleet::sim::stop_requested()) core.report_interrupted();
+    if (fleet::sim::stop_requested() || !core.end_reported()) core.report_interrupted();
     traces.flush();
     const SimCounters& c = core.counters();
     std::printf("fleet_sim: %d of %d ticks (%s), %llu frames sent, %llu missing, %llu late, %u nodes lost, %u rejected frames\n",

@@ -187,6 +187,7 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
         clock_.advance_by(kStageNs);
         while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
     }
+    if (!core_->end_reported()) core_->report_interrupted();  // verdicts lost every time: "unknown" rows
     if (traces_) traces_->flush();
     result.sim = core_->counters();
     result.bus = bus_->stats();
