@@ -38,7 +38,20 @@ def fleet_bus_on(fake):
     return fb
 
 
-MESSAGES = fleet_bus.load_dbc()
+MESSAGES = fleet_bus.load_dbc(cache=False)
+
+
+class LayoutCache(unittest.TestCase):
+    def test_cached_layout_equals_canmatrix_reading(self):
+        import os, tempfile
+        with tempfile.TemporaryDirectory() as d:
+            os.environ["XDG_CACHE_HOME"] = d
+            first = fleet_bus.load_dbc()   # reads with canmatrix, writes the cache
+            self.assertEqual(len(list(Path(d, "pyfleet").glob("dbc-*.json"))), 1)
+            second = fleet_bus.load_dbc()  # from the cache
+            del os.environ["XDG_CACHE_HOME"]
+        self.assertEqual(first, MESSAGES)
+        self.assertEqual(second, MESSAGES)
 
 
 class Crc(unittest.TestCase):
@@ -117,6 +130,17 @@ class E2e(unittest.TestCase):
         self.assertIsNone(self.rx.check(0x7FF, data))                      # not in the DBC
         self.assertEqual(dict(self.rx.rejects), {"repeated": 1, "crc": 2, "skipped": 1, "dlc": 1, "unknown_id": 1})
 
+    def test_values_outside_the_dbc_range_are_rejected_before_the_counter(self):
+        m = self.tx.layout("SIM_Sync", 0)
+        data = bytearray(m.encode({"Tick": 5, "TickPeriod": 100, "Phase": 2, "AliveCounter": 0}))
+        data[6] |= 0xC0  # Phase (bits 54..55) = 3, a value the DBC does not have
+        data[0] = fleet_bus.crc8_e2e(m.can_id, data)
+        self.assertIsNone(self.rx.check(m.can_id, bytes(data)))
+        self.assertEqual(dict(self.rx.rejects), {"out_of_range": 1})
+        good = bytearray(m.encode({"Tick": 5, "TickPeriod": 100, "Phase": 1, "AliveCounter": 0}))
+        good[0] = fleet_bus.crc8_e2e(m.can_id, good)
+        self.assertIsNotNone(self.rx.check(m.can_id, bytes(good)))  # counter 0 still unused
+
     def test_nan_and_out_of_range_are_never_sent(self):
         for bad in (math.nan, math.inf, 20.5, -25.0):
             with self.assertRaises(ValueError):
@@ -156,6 +180,24 @@ class PythonUgvLaw(unittest.TestCase):
         dist, clearance, _ = self.run_to((40.0, 30.0), [(60.0, 15.2, 5.0, 0.0, 0.0)], steps=1500)
         self.assertGreaterEqual(clearance, 0.0)
         self.assertLess(dist, 0.15)
+
+
+class PythonUgvNodeSync(unittest.TestCase):
+    """The node steps only on fresh SYNCs (as firmware/nodes/sync_gate.hpp) and answers each."""
+
+    def test_replayed_far_ahead_and_early_end_syncs_are_ignored(self):
+        from ugv_node import UgvNode
+        fake = FakeBus()
+        node = UgvNode(fleet_bus_on(fake), {"ugvs": 6, "t_f_s": 110, "tick_period_ms": 100}, 1)
+        forged = [(0, 0), (1, 0), (1, 0), (0, 0), (60, 0), (2, 0), (3, 2)]
+        mission = [(k, 0 if k < 600 else 1) for k in range(3, 1101)] + [(1101, 2)]
+        for tick, phase in forged + mission:
+            node.on_sync(tick, phase)
+        self.assertEqual(node.ignored_syncs, 4)  # 1 again, 0, 60 (a jump of 59), an early end
+        self.assertEqual(node.steps, 1102)       # every tick of the mission once
+        self.assertTrue(node.ended)
+        echoes = [d[5] >> 4 | (d[6] & 0x0F) << 4 for i, d in fake.sent if i == 0xA1]  # TickEcho, bits 44..51
+        self.assertEqual(echoes, [k & 0xFF for k in range(1101)])  # one setpoint per tick, none at the end
 
 
 class UnreachableBus(unittest.TestCase):

@@ -7,7 +7,8 @@ like any firmware one.
     frame = bus.receive(timeout_s=1.0)      # Frame(family, instance, signals) or None
     bus.send("UGV_Setpoint", 1, VelX=0.5, VelY=-0.2, TickEcho=17)
 
-Frames that fail a check (unknown ID, DLC, CRC, repeated or skipped alive counter) are
+Frames that fail a check (unknown ID, DLC, CRC, repeated or skipped alive counter, a value
+outside the DBC range) are
 dropped, counted in bus.rejects by reason, and the first few of each reason are reported on
 stderr. Values to send are checked against the DBC's range and finiteness first (ValueError):
 nothing out of range or NaN goes on the bus.
@@ -16,14 +17,20 @@ canmatrix gives the signal layout (start bit, length, sign, factor, offset, rang
 done here, like the C++ codecs (round to nearest, little-endian from bit 0): canmatrix 0.9.5's
 Frame.encode takes raw integers, and its decode costs ~100 us a frame, too slow to follow the
 bus under User-Mode Linux. tests/pyfleet checks this packing against canmatrix's decode.
+The layout is cached by the DBC's content hash (load_dbc), since Python under User-Mode Linux
+needs about a minute to import canmatrix and read the DBC.
 """
 import contextlib
 import errno
+import hashlib
+import json
+import os
 import io
 import logging
 import math
 import socket
 import sys
+import types
 import warnings
 from collections import Counter
 from dataclasses import dataclass, field
@@ -33,8 +40,44 @@ logging.getLogger("canmatrix").setLevel(logging.ERROR)  # silences its optional-
 logging.getLogger("can").setLevel(logging.ERROR)         # python-can's own warnings: we report
 # python-can 4.1 on Python 3.11 warns about its entry-point lookup on every bus it opens.
 warnings.filterwarnings("ignore", category=DeprecationWarning, module=r"can\.interfaces")
-import canmatrix  # noqa: E402
-import canmatrix.formats  # noqa: E402
+
+
+
+def _import_canmatrix():
+    """canmatrix with its DBC reader only. "import canmatrix" imports every format it knows; the
+    spreadsheet, YAML and XML back-ends alone cost more than the rest (seconds under User-Mode
+    Linux, where Python runs some 50 times slower). Their imports fail at once while canmatrix
+    loads (it skips a format it cannot import) and are unblocked afterwards."""
+    if "canmatrix.formats" in sys.modules:
+        return sys.modules["canmatrix.formats"]
+    blocked = [m for m in ("xlrd", "xlwt", "xlsxwriter", "openpyxl", "yaml", "lxml") if m not in sys.modules]
+    sys.modules.update({m: None for m in blocked})
+    try:
+        import canmatrix.formats
+    finally:
+        for m in blocked:
+            if sys.modules.get(m, 0) is None:
+                del sys.modules[m]
+    return canmatrix.formats
+
+
+def _import_python_can():
+    """python-can 4.1 imports pkg_resources (a scan of every installed package: a third of its
+    import time) only to look up third-party log-file plugins, which nothing here uses: a stub
+    stands in while it loads."""
+    if "can" in sys.modules:
+        return sys.modules["can"]
+    stub = None
+    if "pkg_resources" not in sys.modules:
+        stub = types.ModuleType("pkg_resources")
+        stub.iter_entry_points = lambda group, name=None: iter(())
+        sys.modules["pkg_resources"] = stub
+    try:
+        import can
+    finally:
+        if stub is not None and sys.modules.get("pkg_resources") is stub:
+            del sys.modules["pkg_resources"]
+    return can
 
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_DBC = ROOT / "can_dbc" / "fleet.dbc"
@@ -118,12 +161,44 @@ class MessageLayout:
         return bits.to_bytes(self.dlc, "little")
 
 
-def load_dbc(path=DEFAULT_DBC):
-    """{can_id: MessageLayout} of every message of the DBC (canmatrix). FleetFamily and
-    FleetInstance group the per-vehicle IDs (base + index)."""
+def _cache_file(raw):
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "pyfleet" / f"dbc-{hashlib.sha256(raw).hexdigest()[:32]}.json"
+
+
+def load_dbc(path=DEFAULT_DBC, cache=True):
+    """{can_id: MessageLayout} of every message of the DBC, read with canmatrix. FleetFamily
+    and FleetInstance group the per-vehicle IDs (base + index). The layout is cached by the
+    DBC's content hash (~/.cache/pyfleet/, or $XDG_CACHE_HOME): reading the DBC with canmatrix
+    takes ~0.3 s, a minute under User-Mode Linux. cache=False reads the DBC."""
+    raw = Path(path).read_bytes()
+    if cache:
+        try:
+            rows = json.loads(_cache_file(raw).read_text())
+            return {m["can_id"]: MessageLayout(m["name"], m["can_id"], m["dlc"], m["family"], m["instance"],
+                                               tuple(SignalLayout(*s) for s in m["signals"])) for m in rows}
+        except (OSError, ValueError, KeyError, TypeError):
+            pass  # no cache yet (or unreadable): read the DBC
+    out = _load_dbc_with_canmatrix(path)
+    if cache:
+        try:
+            f = _cache_file(raw)
+            f.parent.mkdir(parents=True, exist_ok=True)
+            tmp = f.with_suffix(f".{os.getpid()}.tmp")
+            tmp.write_text(json.dumps([dict(name=m.name, can_id=m.can_id, dlc=m.dlc, family=m.family,
+                                            instance=m.instance, signals=[list(vars(s).values()) for s in m.signals])
+                                       for m in out.values()]))
+            tmp.replace(f)  # atomic: a reader sees the whole file or none
+        except OSError:
+            pass  # a read-only home: no cache, nothing lost but time
+    return out
+
+
+def _load_dbc_with_canmatrix(path):
+    formats = _import_canmatrix()
     printed = io.StringIO()
     with contextlib.redirect_stdout(printed):  # canmatrix prints the lines it cannot parse
-        db = canmatrix.formats.loadp_flat(str(path))
+        db = formats.loadp_flat(str(path))
     out = {}
     for f in db.frames:
         family = f.attribute("FleetFamily", db) or f.name
@@ -217,7 +292,12 @@ class FleetBus:
             return self._reject("dlc", can_id, f"{m.name}: DLC {len(data)}, the DBC says {m.dlc}")
         if data[0] != crc8_e2e(can_id, data):
             return self._reject("crc", can_id, f"{m.name}: CRC 0x{data[0]:02X}, expected 0x{crc8_e2e(can_id, data):02X}")
-        counter = data[1] & 0x0F
+        values = m.decode(data)
+        for sig in m.signals:  # raw values the DBC's range excludes (e.g. Phase 3), as the C++ codecs' OutOfRange
+            if not sig.minimum - abs(sig.factor) / 2 <= values[sig.name] <= sig.maximum + abs(sig.factor) / 2:
+                return self._reject("out_of_range", can_id, f"{m.name}.{sig.name} = {values[sig.name]:g} outside "
+                                    f"[{sig.minimum:g}, {sig.maximum:g}]")
+        counter = data[1] & 0x0F  # only a frame that passed every other check touches the counter
         last = self._rx_counter.get(can_id)
         self._rx_counter[can_id] = counter  # a rejected jump re-synchronises (core::AliveCounterRx)
         if last is not None:
@@ -228,7 +308,7 @@ class FleetBus:
             self.lost_frames += delta - 1
             if delta > self.max_counter_delta:
                 return self._reject("skipped", can_id, f"{m.name}: alive counter {last} -> {counter}")
-        return Frame(m.family, m.instance, m.decode(data), can_id, timestamp_s)
+        return Frame(m.family, m.instance, values, can_id, timestamp_s)
 
     def _reject(self, reason, can_id, text):
         self.rejects[reason] += 1
@@ -241,7 +321,7 @@ class FleetBus:
         """Sends one frame of family/instance with these physical values (others zero), its
         alive counter (+1 per transmission of the ID) and CRC. ValueError before anything is
         sent if a value is NaN or out of range; BusUnreachable if the interface refuses it."""
-        import can
+        can = _import_python_can()
         m = self.layout(family, instance)
         counter = self._tx_counter.get(m.can_id, 0)
         values = dict(values, AliveCounter=counter, Crc8=0)
@@ -260,7 +340,7 @@ class FleetBus:
 def open_socketcan(iface, filters=None, receive_buffer_bytes=8 << 20):
     """A python-can socketcan bus on iface, or BusUnreachable with the reason."""
     try:
-        import can
+        can = _import_python_can()
     except ImportError as e:
         raise BusUnreachable(f"python-can is missing ({e}): apt-get install python3-can, run with /usr/bin/python3")
     if not hasattr(socket, "AF_CAN"):

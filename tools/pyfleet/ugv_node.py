@@ -21,7 +21,8 @@ What it does of the firmware UGV (firmware/nodes/ugv_node.*), minimally:
 Not the CBF-QP of the firmware: it is safe for isolated obstacles only.
 
 Bad input: frames failing the E2E check are dropped and counted (fleet_bus); a SYNC that
-does not advance the tick is ignored; an unreachable bus exits 3 with the reason.
+does not advance the tick (by 1..50), or ends the mission before its last tick, is ignored
+and counted; an unreachable bus exits 3 with the reason.
 --timing is accepted and ignored (no step records).
 """
 import argparse
@@ -37,6 +38,7 @@ from fleet_bus import EXIT_BUS_UNREACHABLE, BusUnreachable, FleetBus  # noqa: E4
 PLANNER_DEFAULTS = {"kappa_f": 2.0, "gamma": 1.0, "margin_m": 0.0, "max_speed_mps": 2.0, "max_accel_mps2": 2.0}
 FLAG_TARGET_REACHED = 1
 QP_NOT_RUN = 3
+MAX_TICK_JUMP = 50  # SyncGate::kMaxTickJump
 
 
 class UgvController:
@@ -141,8 +143,10 @@ class UgvNode:
         self.targets_adopted += 1
 
     def on_sync(self, tick, phase):
-        # Only an advancing tick is a new step; the end only at the mission's end (SyncGate).
-        if tick <= self.last_tick or (phase == 2 and tick < self.end_tick):
+        # As firmware/nodes/sync_gate.hpp: a SYNC must advance the tick by at most 50 (the first
+        # one sets it), and may end the mission only at its last tick; others are ignored, counted.
+        fresh = self.last_tick < 0 or 0 < tick - self.last_tick <= MAX_TICK_JUMP
+        if not fresh or (phase == 2 and tick < self.end_tick):
             self.ignored_syncs += 1
             return
         start = time.process_time_ns()
