@@ -16,7 +16,7 @@ mkdir -p "$work"
 /usr/bin/python3 "$root/tools/pyfleet/watch_fleet.py" --iface vcan0 --summary "$work/watch.json" \
     --plot "$work/watch.png" --ready-file "$work/watch.ready" > "$work/watch.log" 2>&1 &
 watcher=$!
-for _ in $(seq 1 1200); do
+for _ in $(seq 1 6000); do  # Python starts slowly under UML (about a minute)
     [ -e "$work/watch.ready" ] && break
     kill -0 "$watcher" 2>/dev/null || break
     sleep 0.1
