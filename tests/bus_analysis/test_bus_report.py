@@ -158,7 +158,8 @@ class FleetDbc(unittest.TestCase):
         self.assertEqual(one["missed"] + one["unbounded"], [])
 
     def test_every_message_listed_once(self):
-        names = re.findall(rb"^BO_ \d+ (\w+):", FLEET_DBC.read_bytes(), re.M)
+        # SecOC authenticators (*_Auth*) are on the bus only with --secoc (class SecOcOn).
+        names = [n for n in re.findall(rb"^BO_ \d+ (\w+):", FLEET_DBC.read_bytes(), re.M) if b"_Auth" not in n]
         # Every message of the DBC, but the per-formula IDs beyond the default spec's 8 formulas.
         off_bus = set(self.run_.report["not_on_bus"])
         self.assertEqual(sorted(off_bus), sorted(f"MON_{fam}_{k:02d}" for fam in ("Robustness", "Members")
@@ -207,6 +208,8 @@ class FleetDbc(unittest.TestCase):
         plan.FLEET_UAVS, plan.FLEET_UGVS, plan.MAX_FORMULAS = 7, 9, 11
         derived = {}
         for fam in plan.families():
+            if fam.secoc_auth_of:
+                continue  # an authenticator family takes the population of the family it follows
             if fam.instances == 7:
                 derived[fam.name] = "uavs"
             elif fam.instances == 9:
@@ -216,6 +219,41 @@ class FleetDbc(unittest.TestCase):
             else:
                 self.assertEqual(fam.instances, 1, fam.name)
         self.assertEqual(fleet_population.POPULATION_OF_FAMILY, derived)
+
+
+class SecOcOn(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.off = ToolRun(["--dbc", str(FLEET_DBC), "--bitrate", "1000000"])
+        cls.on = ToolRun(["--dbc", str(FLEET_DBC), "--bitrate", "1000000", "--secoc"])
+
+    def test_every_protected_message_gets_its_authenticator_and_nothing_else(self):
+        off = {r["name"]: r for r in self.off.bitrate(1_000_000)["messages"]}
+        on = {r["name"]: r for r in self.on.bitrate(1_000_000)["messages"]}
+        auth = sorted(n for n in on if n not in off)
+        self.assertEqual(set(off) - set(on), set())
+        protected = ("SIM_Sync", "UAV_Setpoint", "UGV_Setpoint", "UAV_State", "UGV_State", "UAV_Handoff",
+                     "MON_Advice", "MON_Target", "MON_Robustness", "MON_Verdict", "MON_Members")
+        expected = sorted(n.replace(fam, fam + "_Auth", 1) for n in off for fam in protected
+                          if n == fam or re.fullmatch(re.escape(fam) + r"_\d\d", n))
+        self.assertEqual(auth, expected)
+        for a in auth:
+            base = a.replace("_Auth", "")
+            self.assertEqual(on[a]["id"], off[base]["id"] + 0x480, a)
+        self.assertEqual(self.on.report["secoc_off"]["authenticators_on_bus"], len(auth))
+
+    def test_load_with_secoc_on_is_reported_beside_todays(self):
+        one_off, one_on = self.off.bitrate(1_000_000), self.on.bitrate(1_000_000)
+        off = self.on.report["secoc_off"]
+        self.assertAlmostEqual(off["utilisation_total"], one_off["utilisation_total"], places=12)
+        self.assertAlmostEqual(off["utilisation_cyclic"], one_off["utilisation_cyclic"], places=12)
+        # Each authenticator adds one 5-byte frame (55 + 50 bit times) per period of its frame.
+        added = sum((55 + 10 * 5) / (r["t_bits"]) for r in one_on["messages"] if "_Auth" in r["name"])
+        self.assertAlmostEqual(one_on["utilisation_total"] - one_off["utilisation_total"], added, places=9)
+        print(f"\nSecOC on, 1 Mbit/s: cyclic {100 * one_on['utilisation_cyclic']:.2f} %, worst case "
+              f"{100 * one_on['utilisation_total']:.2f} % (off: {100 * one_off['utilisation_total']:.2f} %)")
+        self.assertIn("SecOC on", self.on.stdout)
+        self.assertIn("SecOC on", self.on.markdown)
 
 
 def bad(body_messages, attributes):

@@ -38,6 +38,7 @@ class DbcMessage:
     send_type: str      # "Cyclic" or "Event"
     family: str         # FleetFamily, or the message name when absent
     instance: int       # FleetInstance (0 when absent)
+    secoc_auth_of: str = ""  # SecOcAuthOf: the family this SecOC authenticator follows ("" = none)
 
     @property
     def is_event(self):
@@ -134,8 +135,9 @@ def load_messages(dbc_path) -> List[DbcMessage]:
         except ValueError:
             problems.append(f"message {name}: FleetInstance {_attribute(f, db, 'FleetInstance')!r} is not a number")
             instance = 0
+        auth_of = _attribute(f, db, "SecOcAuthOf") or ""
         if not problems:
-            messages.append(DbcMessage(name, can_id, f.size, int(cycle_ms), send_type, family, instance))
+            messages.append(DbcMessage(name, can_id, f.size, int(cycle_ms), send_type, family, instance, auth_of))
     if problems:
         raise BadInput(problems)
     return sorted(messages, key=lambda m: m.can_id)

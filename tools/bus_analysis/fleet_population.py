@@ -49,8 +49,9 @@ def select_on_bus(messages, population, family_instances=None):
     for family, members in by_family.items():
         if family in family_instances:
             count, why = family_instances.pop(family), f"--instances {family}"
-        elif family in POPULATION_OF_FAMILY:
-            key = POPULATION_OF_FAMILY[family]
+        elif family in POPULATION_OF_FAMILY or members[0].secoc_auth_of in POPULATION_OF_FAMILY:
+            # A SecOC authenticator family has the population of the family it follows.
+            key = POPULATION_OF_FAMILY.get(family) or POPULATION_OF_FAMILY[members[0].secoc_auth_of]
             count, why = population[key], f"--{key} {population[key]}"
         elif len(members) == 1 and members[0].instance == 0:
             count, why = 1, "single frame"

@@ -38,6 +38,11 @@ def markdown(report):
         "(GenMsgCycleTime): an **upper bound** of their load, not their actual rate.")
     add(f"- Budget: every message meets its deadline at every bit rate below, and the cyclic + event "
         f"utilisation at {_rate(s['budget_bitrate_bps'])} is ≤ {_pct(s['max_utilisation'])}.\n")
+    off = report.get("secoc_off")
+    if off:
+        add(f"- SecOC on: {off['authenticators_on_bus']} authenticator frames (firmware/secoc) are on the bus. "
+            f"Without them, at {_rate(off['bitrate_bps'])}: cyclic {_pct(off['utilisation_cyclic'])}, "
+            f"cyclic + event worst case {_pct(off['utilisation_total'])}.\n")
     v = report["verdict"]
     add(f"**Verdict: {'PASS' if v['ok'] else 'FAIL'}**" + ("" if v["ok"] else " — " + "; ".join(v["reasons"])))
     add("")

@@ -7,6 +7,9 @@ Layout rules shared by every frame (AUTOSAR E2E profile-1 style):
   byte 0      Crc8          CRC-8/SAE-J1850 over the 16-bit Data ID (= CAN ID) and bytes 1..DLC-1
   byte 1 0..3 AliveCounter  0..15, +1 per transmission of that ID
   bit 12..    payload, little-endian (Intel) signals packed in declaration order
+
+Authenticator frames (SecOC, firmware/secoc/README.md) are the exception: no E2E header, the
+layout of firmware/core/secoc.hpp, one per protected message at its ID + SECOC_AUTH_OFFSET.
 """
 from dataclasses import dataclass, field
 from typing import List, Optional
@@ -15,6 +18,13 @@ FLEET_UAVS = 20
 FLEET_UGVS = 20
 FAMILY_STRIDE = 0x20  # IDs reserved per per-vehicle family: room for 32 vehicles
 MAX_FORMULAS = 12     # per-formula monitor families: firmware/monitor/limits.hpp kMaxFormulas
+# SecOC: the authenticator of protected message ID p is sent as p + SECOC_AUTH_OFFSET. 0x480 is a
+# multiple of FAMILY_STRIDE (a family's acceptance filter maps onto its authenticators' one) and
+# puts every authenticator above the status frames (0x400..0x441) and below 0x7FF.
+SECOC_AUTH_OFFSET = 0x480
+# What can stop, end or steer the mission or change a verdict (firmware/secoc/README.md).
+SECOC_PROTECTED = ("SIM_Sync", "UAV_Setpoint", "UGV_Setpoint", "UAV_State", "UGV_State", "UAV_Handoff", "MON_Advice",
+                   "MON_Target", "MON_Robustness", "MON_Verdict", "MON_Members")
 
 # Resolutions fixed by DESIGN §5: positions <= 2 mm, velocities <= 1 mm/s.
 POS_FACTOR = 0.002
@@ -36,6 +46,7 @@ class Signal:
     unit: str = ""
     comment: str = ""
     start: int = -1                   # assigned by pack()
+    big_endian: bool = False          # Motorola byte order (start = most significant bit)
 
 
 @dataclass
@@ -49,8 +60,13 @@ class Family:
     comment: str
     signals: List[Signal] = field(default_factory=list)
     receivers: str = "Vector__XXX"
+    e2e: bool = True                  # Crc8 + AliveCounter header; False: signals carry their start
+    secoc_auth_of: str = ""           # authenticator family: the family it authenticates
 
     def pack(self):
+        if not self.e2e:
+            self.dlc = max(last_byte(s) for s in self.signals) + 1
+            return self
         bit = 12
         for s in self.signals:
             s.start = bit
@@ -59,6 +75,13 @@ class Family:
             raise ValueError(f"{self.name}: {bit} bits do not fit 8 bytes")
         self.dlc = (bit + 7) // 8
         return self
+
+
+def last_byte(sig):
+    """Index of the last byte a signal touches (Intel: counted up; Motorola: bytes after start's)."""
+    if not sig.big_endian:
+        return (sig.start + sig.length - 1) // 8
+    return sig.start // 8 + (sig.length - (sig.start % 8 + 1) + 7) // 8
 
 
 def position(name, what):
@@ -227,7 +250,23 @@ def families():
                    Signal("DeadNodes", 6, maximum=63, comment="nodes declared lost"),
                    Signal("StepTime", 16, maximum=65535, unit="us", comment="last tick's CPU time"),
                ]))
-    return [x.pack() for x in f]
+    f = [x.pack() for x in f]
+    return f + [secoc_authenticator(x) for x in f if x.name in SECOC_PROTECTED]
+
+
+def secoc_authenticator(fam):
+    """The authenticator family of a protected family (firmware/core/secoc.hpp layout: freshness
+    bits 0..7, then the 32-bit truncated MAC most significant byte first). Same sender, rate and
+    send type as the frames it follows."""
+    mac = Signal("Mac", 32, maximum=4294967295, comment="SipHash-2-4 MAC over Data ID | payload | freshness, "
+                                                         "its 32 most significant bits")
+    mac.start = 15           # Motorola (big-endian): most significant bit = bit 7 of byte 1
+    mac.big_endian = True
+    low8 = Signal("FreshnessLow8", 8, maximum=255, comment="bits 0..7 of the freshness (SYNC tick) the MAC covers")
+    low8.start = 0
+    return Family(fam.name + "_Auth", fam.base_id + SECOC_AUTH_OFFSET, fam.instances, fam.sender, fam.cycle_ms,
+                  fam.send_type, f"SecOC authenticator of {fam.name} (sent right after it)", [low8, mac],
+                  e2e=False, secoc_auth_of=fam.name).pack()
 
 
 def nodes():
