@@ -20,6 +20,7 @@ set(fleet_monitor_sources
 # rules (fleet_firmware_options) are the ones the Cortex-M4F gate enforces.
 add_library(fleet_firmware STATIC
     core/codec_gate.cpp
+    secoc/secoc_port.cpp
     coverage/coverage_params.cpp
     coverage/signal_set.cpp
     coverage/neighbours.cpp

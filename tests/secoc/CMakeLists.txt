@@ -6,3 +6,8 @@ fleet_add_cpputest(test_secoc LABEL reliability
 target_include_directories(test_secoc PRIVATE ${PROJECT_SOURCE_DIR}/sim_host)
 # Key files the tests write: under the build tree, never the source tree.
 target_compile_definitions(test_secoc PRIVATE FLEET_SECOC_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+# The SecOC port decorator (firmware/secoc) over the loopback bus.
+fleet_add_cpputest(test_secoc_port LABEL reliability
+    SOURCES test_secoc_port.cpp
+    LIBS fleet_firmware fleet_hal_loopback)
