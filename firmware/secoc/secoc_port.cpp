@@ -73,9 +73,17 @@ hal::CanStatus SecOcPort::send(const hal::CanFrame& frame) {
     if (frame.id == can::SimSync::kBaseId) {
         if (!sync_tick(frame, freshness)) return hal::CanStatus::Invalid;
         tick_ = freshness;
+        expire_pending();
     }
     const hal::CanStatus st = inner_.send(frame);
     if (st != hal::CanStatus::Ok) return st;
+    // What this port sent counts as accepted here: a copy of it coming back is a duplicate
+    // (or stale), also for the time master that never receives a SYNC of its own.
+    IdState& state = ids_[protected_index(frame.id)];
+    if (!state.seen || freshness != state.freshness) state.counters = 0;
+    state.seen = true;
+    state.freshness = freshness;
+    state.counters = static_cast<std::uint16_t>(state.counters | counter_bit(frame));
     const hal::CanStatus auth_st = inner_.send(authenticator(key_, frame, freshness));
     if (auth_st != hal::CanStatus::Ok) {
         ++counters_.tx_auth_failed;  // receivers drop the frame as unauthenticated

@@ -43,43 +43,53 @@ InProcessMission::InProcessMission(const Scenario& scenario, const InProcessOpti
     cfg.faults = options.faults;
     bus_ = std::make_unique<hal::loopback::LoopbackBus>(clock_, cfg);
     sim_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);
+    sim_node_port_ = &node_port(*sim_port_);
     intruder_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);
     const hal::CanFilter deaf{0x1FFFFFFFu, 0x1FFFFFFFu, true};  // hears nothing: it only sends
     intruder_port_->set_filters(&deaf, 1);
+    if (options.bus_tap != nullptr) tap_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);
     for (int i = 0; i < scenario.uavs; ++i) {
         uav_ports_.push_back(std::make_unique<hal::loopback::LoopbackPort>(*bus_));
         hal::CanFilter f[nodes::UavNode<100>::kFilterCount];
         nodes::UavNode<100>::acceptance_filters(static_cast<std::uint8_t>(i), f);
-        uav_ports_.back()->set_filters(f, nodes::UavNode<100>::kFilterCount);
-        uavs_.push_back(std::make_unique<nodes::UavNode<100>>(uav_config(scenario, i), *uav_ports_.back(), *uav_clock_));
+        uav_node_ports_.push_back(&node_port(*uav_ports_.back()));
+        uav_node_ports_.back()->set_filters(f, nodes::UavNode<100>::kFilterCount);
+        uavs_.push_back(std::make_unique<nodes::UavNode<100>>(uav_config(scenario, i), *uav_node_ports_.back(), *uav_clock_));
     }
     for (int i = 0; i < scenario.ugvs; ++i) {
         ugv_ports_.push_back(std::make_unique<hal::loopback::LoopbackPort>(*bus_));
         hal::CanFilter f[nodes::UgvNode::kFilterCount];
         nodes::UgvNode::acceptance_filters(static_cast<std::uint8_t>(i), f);
-        ugv_ports_.back()->set_filters(f, nodes::UgvNode::kFilterCount);
-        ugvs_.push_back(std::make_unique<nodes::UgvNode>(ugv_config(scenario, i), *ugv_ports_.back(), *cpu_clock_));
+        ugv_node_ports_.push_back(&node_port(*ugv_ports_.back()));
+        ugv_node_ports_.back()->set_filters(f, nodes::UgvNode::kFilterCount);
+        ugvs_.push_back(std::make_unique<nodes::UgvNode>(ugv_config(scenario, i), *ugv_node_ports_.back(), *cpu_clock_));
     }
     ugv_steps_seen_.assign(ugvs_.size(), 0);
 }
 
 InProcessMission::~InProcessMission() = default;
 
+hal::CanPort& InProcessMission::node_port(hal::loopback::LoopbackPort& raw) {
+    if (!options_.secoc) return raw;
+    secoc_ports_.push_back(std::make_unique<secoc::SecOcPort>(raw, options_.secoc_key));
+    return *secoc_ports_.back();
+}
+
 void InProcessMission::deliver_to_nodes(int tick) {
     hal::CanFrame f;
     for (std::size_t i = 0; i < uavs_.size(); ++i) {
         const bool killed = options_.kill_uav_at_tick >= 0 && tick >= options_.kill_uav_at_tick &&
                             static_cast<int>(i) == options_.kill_uav;
-        while (uav_ports_[i]->receive(f) == hal::CanStatus::Ok) {
+        while (uav_node_ports_[i]->receive(f) == hal::CanStatus::Ok) {
             if (!killed) uavs_[i]->on_frame(f);
         }
     }
     for (std::size_t i = 0; i < ugvs_.size(); ++i) {
-        while (ugv_ports_[i]->receive(f) == hal::CanStatus::Ok) ugvs_[i]->on_frame(f);
+        while (ugv_node_ports_[i]->receive(f) == hal::CanStatus::Ok) ugvs_[i]->on_frame(f);
     }
     if (monitor_) {
         clock_.advance_by(kStageNs);  // the monitor hears this tick's centroids before its next SYNC
-        while (monitor_port_->receive(f) == hal::CanStatus::Ok) monitor_->on_frame(f);
+        while (monitor_node_port_->receive(f) == hal::CanStatus::Ok) monitor_->on_frame(f);
     }
 }
 
@@ -131,13 +141,14 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
         }
         if (!write_scenario_summary(scenario_, options_.out_dir, error)) return false;
     }
-    core_ = std::make_unique<SimCore>(scenario_, *sim_port_, traces_.get(), bus_log_.get());
+    core_ = std::make_unique<SimCore>(scenario_, *sim_node_port_, traces_.get(), bus_log_.get());
     if (!options_.spec_path.empty()) {
         spec_ = std::make_unique<monitor::CompiledSpec>();
         if (!load_mission_spec(options_.spec_path, scenario_, *spec_, formula_names_, error)) return false;
         monitor_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);  // hears everything
+        monitor_node_port_ = &node_port(*monitor_port_);
         monitor_cells_.assign(nodes::MonitorNode::kHostCells, monitor::Cell{});
-        monitor_ = std::make_unique<nodes::MonitorNode>(monitor_config(scenario_), *spec_, *monitor_port_, *cpu_clock_,
+        monitor_ = std::make_unique<nodes::MonitorNode>(monitor_config(scenario_), *spec_, *monitor_node_port_, *cpu_clock_,
                                                         monitor_cells_.data(), nodes::MonitorNode::kHostCells);
         if (monitor_->begin_status() != monitor::EngineStatus::Ok) {
             error = "monitor: the engine refused the spec (status " +
@@ -165,14 +176,17 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
         deliver_to_nodes(tick);
         collect_tick(tick);
         clock_.advance_by(kStageNs);
-        while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
+        while (sim_node_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
         core_->finish_tick(tick);
+        if (tap_port_) {
+            while (tap_port_->receive(f) == hal::CanStatus::Ok) options_.bus_tap->push_back({tick, f});
+        }
     }
     clock_.advance_by(kStageNs);
     thread_cpu_clock_.set_running(false);
     deliver_to_nodes(ticks);  // the nodes' answers to the final SYNC
     collect_tick(ticks);
-    while (sim_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
+    while (sim_node_port_->receive(f) == hal::CanStatus::Ok) core_->on_frame(f, clock_.now_ns());
     if (traces_) traces_->flush();
     result.sim = core_->counters();
     result.bus = bus_->stats();
@@ -184,6 +198,19 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
     for (const auto& n : ugvs_) add_rejects(n->rejects());
     if (monitor_) add_rejects(monitor_->rejects());
     add_rejects(core_->rejects());
+    for (const auto& p : secoc_ports_) {
+        const secoc::SecOcCounters& c = p->secoc_counters();
+        result.secoc.tx_protected += c.tx_protected;
+        result.secoc.tx_auth_failed += c.tx_auth_failed;
+        result.secoc.rx_authentic += c.rx_authentic;
+        result.secoc.rx_passed += c.rx_passed;
+        result.secoc.rejected_unauthenticated += c.rejected_unauthenticated;
+        result.secoc.rejected_orphan_auth += c.rejected_orphan_auth;
+        result.secoc.rejected_bad_mac += c.rejected_bad_mac;
+        result.secoc.rejected_stale += c.rejected_stale;
+        result.secoc.rejected_duplicate += c.rejected_duplicate;
+        result.secoc.rejected_malformed += c.rejected_malformed;
+    }
     double sum = 0;
     std::uint64_t n = 0;
     for (const auto& u : ugvs_) {

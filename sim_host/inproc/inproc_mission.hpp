@@ -20,6 +20,7 @@
 #include "nodes/uav_node.hpp"
 #include "nodes/ugv_node.hpp"
 #include "scenario/scenario.hpp"
+#include "secoc/secoc_port.hpp"
 
 namespace fleet::sim {
 
@@ -38,6 +39,13 @@ struct InProcessOptions {
     /// clock (ThreadCpuClock), UAV nodes with CLOCK_MONOTONIC. Off by default: step times go
     /// into status frames, and lockstep runs must stay bit-identical.
     bool real_cpu_clock = false;
+    /// SecOC (firmware/secoc): every node's and the simulator's port behind a SecOcPort under
+    /// this key. The intruder port stays outside: it has no key.
+    bool secoc = false;
+    core::SecOcKey secoc_key{};
+    /// When set: every frame on the bus (authenticators too) with the tick it was sent in, as a
+    /// listen-only port hears it (a recording an attacker could make; nothing else changes).
+    std::vector<std::pair<int, hal::CanFrame>>* bus_tap = nullptr;
 };
 
 struct FormulaOutcome {
@@ -55,6 +63,8 @@ struct MissionResult {
     hal::loopback::LoopbackBus::Stats bus;  ///< incl. the faults injected
     std::uint64_t rejected_bad_crc = 0;     ///< frames every node and the simulator refused as corrupted
     std::uint64_t rejected_sequence = 0;    ///< ... as repeated or skipped alive counters (loss, duplicates)
+    /// SecOC, summed over every port (zero when off): what was authenticated and what dropped.
+    secoc::SecOcCounters secoc;
     double wall_s = 0;
     int ticks = 0;
     std::vector<FormulaOutcome> formulas;  ///< the monitor's final report
@@ -102,6 +112,8 @@ public:
     bool run(MissionResult& result, std::string& error);
 
 private:
+    /// The port a node (or the simulator) uses: raw, or behind SecOC when options.secoc.
+    hal::CanPort& node_port(hal::loopback::LoopbackPort& raw);
     void deliver_to_nodes(int tick);
     /// After the nodes have answered SYNC(tick): the tick's planner slacks and step times.
     void collect_tick(int tick);
@@ -115,7 +127,12 @@ private:
     std::unique_ptr<hal::loopback::LoopbackBus> bus_;
     std::unique_ptr<hal::loopback::LoopbackPort> sim_port_;
     std::unique_ptr<hal::loopback::LoopbackPort> intruder_port_;  ///< sends options.inject
+    std::unique_ptr<hal::loopback::LoopbackPort> tap_port_;       ///< options.bus_tap
     std::vector<std::unique_ptr<hal::loopback::LoopbackPort>> uav_ports_, ugv_ports_;
+    std::vector<std::unique_ptr<secoc::SecOcPort>> secoc_ports_;  ///< one per node_port() call
+    hal::CanPort* sim_node_port_ = nullptr;
+    std::vector<hal::CanPort*> uav_node_ports_, ugv_node_ports_;
+    hal::CanPort* monitor_node_port_ = nullptr;
     std::vector<std::unique_ptr<nodes::UavNode<100>>> uavs_;
     std::vector<std::unique_ptr<nodes::UgvNode>> ugvs_;
     std::unique_ptr<monitor::CompiledSpec> spec_;
