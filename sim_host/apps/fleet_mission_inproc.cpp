@@ -1,4 +1,4 @@
-// fleet_mission_inproc --scenario FILE --out DIR [--seed N]
+// fleet_mission_inproc --scenario FILE --out DIR [--seed N] [--key-file FILE]
 // The whole mission in one process over the loopback bus, in lockstep.
 #include <cstdio>
 #include <cstdlib>
@@ -7,18 +7,25 @@
 #include <string>
 
 #include "inproc/inproc_mission.hpp"
+#include "security/key_file.hpp"
 
 int main(int argc, char** argv) {
     std::string scenario_path, out_dir;
+    std::string key_file;
     long seed = -1;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--scenario")) scenario_path = argv[i + 1];
         else if (!std::strcmp(argv[i], "--out")) out_dir = argv[i + 1];
+        else if (!std::strcmp(argv[i], "--key-file")) key_file = argv[i + 1];
         else if (!std::strcmp(argv[i], "--seed")) seed = std::strtol(argv[i + 1], nullptr, 10);
         else {
             std::fprintf(stderr, "fleet_mission_inproc: unknown option %s\n", argv[i]);
             return 2;
         }
+    }
+    if (argc % 2 == 0) {  // a trailing option without its value (e.g. --key-file) must not be ignored
+        std::fprintf(stderr, "fleet_mission_inproc: %s needs a value\n", argv[argc - 1]);
+        return 2;
     }
     if (scenario_path.empty()) {
         std::fprintf(stderr, "usage: fleet_mission_inproc --scenario FILE [--out DIR] [--seed N]\n");
@@ -35,6 +42,13 @@ int main(int argc, char** argv) {
     if (!out_dir.empty()) std::filesystem::create_directories(out_dir, ec);
     fleet::sim::InProcessOptions opt;
     opt.out_dir = out_dir;
+    if (!key_file.empty()) {  // SecOC on: every port under the mission's key (firmware/secoc)
+        if (!fleet::sim::load_secoc_key(key_file, opt.secoc_key, error)) {
+            std::fprintf(stderr, "fleet_mission_inproc: %s\n", error.c_str());
+            return 2;
+        }
+        opt.secoc = true;
+    }
     fleet::sim::InProcessMission mission(s, opt);
     fleet::sim::MissionResult r;
     if (!mission.run(r, error)) {
@@ -46,5 +60,9 @@ int main(int argc, char** argv) {
                 s.name.c_str(), s.seed, r.ticks, r.wall_s, r.ticks * s.tick_period_ms / 1000.0 / r.wall_s,
                 static_cast<unsigned long long>(r.sim.frames_sent),
                 static_cast<unsigned long long>(r.sim.missing_frames));
+    if (opt.secoc) {
+        std::printf("fleet_mission_inproc: SecOC sent %u protected, authenticated %u, rejected %u\n",
+                    r.secoc.tx_protected, r.secoc.rx_authentic, r.secoc.rejected());
+    }
     return 0;
 }

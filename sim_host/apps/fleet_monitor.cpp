@@ -1,5 +1,5 @@
 // fleet_monitor --scenario FILE [--spec specs/phi.sastl] [--iface vcan0] [--ready-file PATH]
-//               [--timing FILE] [--realtime]
+//               [--timing FILE] [--realtime] [--key-file FILE]
 // The SaSTL monitor node as its own process on a SocketCAN bus (hears every frame);
 // exits after its final report. --timing and --realtime as for fleet_node.
 #include <cstdio>
@@ -10,6 +10,7 @@
 #include "apps/cli_args.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime_loop.hpp"
+#include "apps/secoc_option.hpp"
 #include "apps/node_params.hpp"
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
@@ -32,12 +33,16 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_monitor: %s\n", error.c_str());
         return 2;
     }
+    sim::SecOcOption secoc;
+    if (!sim::read_secoc_option(args, "fleet_monitor", secoc)) return 2;
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
+    std::unique_ptr<secoc::SecOcPort> secoc_port;
+    hal::CanPort& bus = sim::secoc_port_for(port, secoc, secoc_port);
     std::vector<monitor::Cell> cells(nodes::MonitorNode::kHostCells);
-    auto node = std::make_unique<nodes::MonitorNode>(sim::monitor_config(s), *spec, port, clock, cells.data(),
+    auto node = std::make_unique<nodes::MonitorNode>(sim::monitor_config(s), *spec, bus, clock, cells.data(),
                                                      nodes::MonitorNode::kHostCells);
     if (node->begin_status() != monitor::EngineStatus::Ok) {
         std::fprintf(stderr, "fleet_monitor: the engine refused the spec (status %d)\n",
@@ -52,7 +57,7 @@ int main(int argc, char** argv) {
     fleet::sim::touch_ready_file(args.get("--ready-file"));
     hal::CanFrame f;
     while (!fleet::sim::stop_requested() && !node->finished()) {
-        const hal::CanStatus st = loop.receive(port, f);
+        const hal::CanStatus st = loop.receive(bus, f);
         if (st == hal::CanStatus::Timeout) return 3;
         if (st == hal::CanStatus::Ok) loop.step(f, [&] { node->on_frame(f); });
     }
@@ -69,5 +74,6 @@ int main(int argc, char** argv) {
     std::printf("fleet_monitor: %u samples, %u stale values, %u advice frames, %u rejected frames, max tick %.1f us\n",
                 node->counters().samples, node->counters().stale_values, node->counters().advice_sent,
                 node->rejects().total(), static_cast<double>(node->step_stats().max_ns()) / 1e3);
+    sim::print_secoc_counters("fleet_monitor", secoc_port.get());
     return fleet::sim::stop_requested() ? 130 : 0;
 }

@@ -1,5 +1,5 @@
 // fleet_node --scenario FILE --role uav|ugv --index I [--iface vcan0] [--ready-file PATH]
-//            [--timing FILE] [--realtime]
+//            [--timing FILE] [--realtime] [--key-file FILE]
 // One vehicle's firmware node as its own process on a SocketCAN bus: frames in, step on
 // SYNC, frames out; exits after the SYNC that ends the mission. PATH is created once
 // the node listens, so a launcher can start the time master only then. --timing writes
@@ -15,6 +15,7 @@
 #include "apps/realtime_loop.hpp"
 #include "apps/node_params.hpp"
 #include "hal/linux/posix_clock.hpp"
+#include "apps/secoc_option.hpp"
 #include "hal/linux/socketcan_port.hpp"
 
 
@@ -37,23 +38,27 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_node: %s %ld is not in the scenario's fleet\n", role.c_str(), index);
         return 2;
     }
+    sim::SecOcOption secoc;
+    if (!sim::read_secoc_option(args, "fleet_node", secoc)) return 2;
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(4u << 20);
+    std::unique_ptr<secoc::SecOcPort> secoc_port;
+    hal::CanPort& bus = sim::secoc_port_for(port, secoc, secoc_port);  // filters and frames go through it
     const auto i = static_cast<std::uint8_t>(index);
     std::unique_ptr<nodes::UavNode<100>> uav;
     std::unique_ptr<nodes::UgvNode> ugv;
     if (role == "uav") {
         hal::CanFilter f[nodes::UavNode<100>::kFilterCount];
         nodes::UavNode<100>::acceptance_filters(i, f);
-        port.set_filters(f, nodes::UavNode<100>::kFilterCount);
-        uav = std::make_unique<nodes::UavNode<100>>(sim::uav_config(s, index), port, clock);
+        bus.set_filters(f, nodes::UavNode<100>::kFilterCount);
+        uav = std::make_unique<nodes::UavNode<100>>(sim::uav_config(s, index), bus, clock);
     } else {
         hal::CanFilter f[nodes::UgvNode::kFilterCount];
         nodes::UgvNode::acceptance_filters(i, f);
-        port.set_filters(f, nodes::UgvNode::kFilterCount);
-        ugv = std::make_unique<nodes::UgvNode>(sim::ugv_config(s, index), port, clock);
+        bus.set_filters(f, nodes::UgvNode::kFilterCount);
+        ugv = std::make_unique<nodes::UgvNode>(sim::ugv_config(s, index), bus, clock);
     }
     if (!port.open()) {
         std::fprintf(stderr, "fleet_node %s %ld: %s\n", role.c_str(), index, port.last_error());
@@ -64,7 +69,7 @@ int main(int argc, char** argv) {
     hal::CanFrame f;
     bool ended = false;
     while (!fleet::sim::stop_requested() && !ended) {
-        const hal::CanStatus st = loop.receive(port, f);
+        const hal::CanStatus st = loop.receive(bus, f);
         if (st == hal::CanStatus::Timeout) return 3;
         if (st != hal::CanStatus::Ok) continue;
         loop.step(f, [&] {
@@ -79,5 +84,6 @@ int main(int argc, char** argv) {
     std::printf("fleet_node %s %ld: %u steps, mean %.1f us, max %.1f us, %u overruns, %u rejected frames\n",
                 role.c_str(), index, stats.count(), static_cast<double>(stats.mean_ns()) / 1e3,
                 static_cast<double>(stats.max_ns()) / 1e3, stats.overruns(), rejects);
+    sim::print_secoc_counters(role == "uav" ? "fleet_node uav" : "fleet_node ugv", secoc_port.get());
     return fleet::sim::stop_requested() ? 130 : 0;
 }

@@ -1,4 +1,5 @@
 // fleet_sim --scenario FILE --out DIR [--iface vcan0] [--spec FILE | --no-monitor] [--realtime]
+//           [--key-file FILE]   (SecOC on: apps/secoc_option.hpp)
 // fleet_sim --check --scenario FILE [--spec FILE]: exit 0 if the mission can run, 2 with the reason
 // The simulator as its own process on a SocketCAN bus: time master with the node
 // processes (fleet_node), traces into DIR (the bus log is candump's). Lockstep (default):
@@ -17,6 +18,7 @@
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "lockstep/sim_core.hpp"
+#include "apps/secoc_option.hpp"
 #include "scenario/mission_check.hpp"
 #include "scenario/mission_spec.hpp"
 #include "scenario/scenario_summary.hpp"
@@ -38,6 +40,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_sim: %s\n", error.c_str());
         return 2;
     }
+    SecOcOption secoc;
+    if (!read_secoc_option(args, "fleet_sim", secoc)) return 2;
     if (check_only) return 0;
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
@@ -54,7 +58,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_sim: %s\n", error.c_str());
         return 2;
     }
-    SimCore core(s, port, &traces, nullptr);
+    std::unique_ptr<fleet::secoc::SecOcPort> secoc_port;
+    hal::CanPort& bus = secoc_port_for(port, secoc, secoc_port);
+    SimCore core(s, bus, &traces, nullptr);
     if (!args.has("--no-monitor")) {  // the monitor's formulas name the robustness rows
         auto spec = std::make_unique<fleet::monitor::CompiledSpec>();
         std::vector<std::string> names;
@@ -80,7 +86,7 @@ int main(int argc, char** argv) {
         const hal::TimeNs deadline = realtime ? start + static_cast<hal::TimeNs>(tick + 1) * period
                                               : clock.now_ns() + timeout;
         while ((realtime || !core.outputs_complete(tick)) && !fleet::sim::stop_requested()) {
-            const hal::CanStatus st = port.receive_until(f, deadline);
+            const hal::CanStatus st = bus.receive_until(f, deadline);
             if (st == hal::CanStatus::Timeout) break;
             if (st == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
         }
@@ -93,7 +99,7 @@ int main(int argc, char** argv) {
     }
     // The monitor's final report answers the last SYNC.
     const hal::TimeNs end = clock.now_ns() + 1000 * hal::kNsPerMs;
-    while (!fleet::sim::stop_requested() && port.receive_until(f, end) == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
+    while (!fleet::sim::stop_requested() && bus.receive_until(f, end) == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
     if (fleet::sim::stop_requested()) core.report_interrupted();
     traces.flush();
     const SimCounters& c = core.counters();
@@ -101,6 +107,7 @@ int main(int argc, char** argv) {
                 ticks_run, ticks, realtime ? "real time" : "lockstep", static_cast<unsigned long long>(c.frames_sent),
                 static_cast<unsigned long long>(c.missing_frames), static_cast<unsigned long long>(c.late_frames),
                 c.nodes_lost_total, core.rejects().total());
+    print_secoc_counters("fleet_sim", secoc_port.get());
     if (fleet::sim::stop_requested()) return 130;
     // A degraded run (a node declared lost) is not a clean one: exit 4, the outputs are complete.
     return c.nodes_lost_total > 0 ? 4 : 0;
