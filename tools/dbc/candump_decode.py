@@ -70,7 +70,8 @@ def main():
         except (KeyError, ValueError) as e:
             print(f"{t:.6f} 0x{can_id:03X} ?? {e}")
             continue
-        crc_ok = "" if data[0] == crc8_e2e(can_id, data) else " CRC-BAD"
+        # SecOC authenticators carry no E2E header (firmware/secoc/README.md): nothing to check here.
+        crc_ok = "" if "Crc8" not in sig or data[0] == crc8_e2e(can_id, data) else " CRC-BAD"
         fields = " ".join(f"{k}={v:g}" for k, (v, _) in sig.items() if k != "Crc8")
         print(f"{t:.6f} 0x{can_id:03X} {name} {fields}{crc_ok}")
     return 0
