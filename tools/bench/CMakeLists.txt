@@ -13,3 +13,8 @@ target_link_libraries(bench_qp PRIVATE fleet_firmware benchmark::benchmark)
 # host-only 8192-per-type monitor build and the scaled synthetic worlds of tests/monitor.
 add_executable(bench_monitor bench_monitor.cpp)
 target_link_libraries(bench_monitor PRIVATE fleet_monitor_testkit_wide benchmark::benchmark)
+
+# SecOC per frame: the truncated SipHash-2-4 MAC, and a protected frame's send + verify through
+# two SecOcPorts on the loopback bus (vs an unprotected frame passing through).
+add_executable(bench_secoc bench_secoc.cpp)
+target_link_libraries(bench_secoc PRIVATE fleet_firmware fleet_hal_loopback benchmark::benchmark)
