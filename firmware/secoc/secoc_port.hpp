@@ -61,8 +61,10 @@ struct SecOcOptions {
 class SecOcPort final : public hal::CanPort {
 public:
     /// Pending protected frames awaiting their authenticator; the oldest is dropped (and
-    /// counted unauthenticated) when a new one finds the table full.
-    static constexpr std::size_t kPendingCapacity = 64;
+    /// counted unauthenticated) when a new one finds the table full. A port that hears every
+    /// frame (the monitor) holds one burst of protected frames before their authenticators win
+    /// arbitration: at t_c, 64 setpoints and 32 handoffs of a 32 + 32 fleet (the ID stride).
+    static constexpr std::size_t kPendingCapacity = 96;
     /// Filters set_filters() accepts (it adds one per filter for the authenticators).
     static constexpr std::size_t kMaxFilters = 16;
 
