@@ -24,7 +24,8 @@
 //   - Receivers must accept at most one frame per (ID, freshness) and only freshness equal
 //     to the current tick (lockstep) or inside a short acceptance window newer than the last
 //     accepted one: a copy replayed within its own tick, or a frame held back for less than
-//     128 ticks, still carries a valid MAC.
+//     128 ticks, still carries a valid MAC. (secoc/secoc_port.hpp does this, per (ID,
+//     freshness, E2E alive counter) so that a burst of one ID in one tick passes.)
 //   - Keys: one key per mission, loaded from a key file (sim_host/security/key_file.hpp).
 //     The tick restarts at 0 every mission, so a key reused across missions would make
 //     last mission's frames valid again.
