@@ -18,6 +18,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_subdirectory(can_dbc)   # generated codecs (fleet::can)
 add_subdirectory(hal)       # seams; host implementations when not cross-compiling
 add_subdirectory(firmware)  # portable, allocation-free node code
+add_subdirectory(targets)   # images: firmware on a board (image configs on the host too)
 
 if(NOT CMAKE_CROSSCOMPILING)
     enable_testing()
@@ -26,4 +27,5 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_subdirectory(tests)
     add_subdirectory(tools/bench)
     add_subdirectory(tools/spec_table)
+    add_subdirectory(tools/qemu_replay)
 endif()

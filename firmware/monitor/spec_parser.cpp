@@ -6,11 +6,14 @@
 
 #include <limits>
 
+#include "core/text_buffer.hpp"
 #include "monitor/lexer.hpp"
-#include "monitor/text_buffer.hpp"
 #include "monitor/ticks.hpp"
 
 namespace fleet::monitor {
+
+using core::TextBuffer;
+
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();

@@ -1,6 +1,6 @@
 # Generic Cortex-M4F core layer: core registers (SCB, SysTick, NVIC, DWT, DEMCR), startup,
 # common linker sections, and fleet_add_firmware_image(). Boards (hal/stm32f446,
-# hal/qemu_mps2) build on it.
+# hal/qemu_mps2) build on it; the images (targets/) link through fleet_add_firmware_image().
 
 # Headers only (register layouts, masks, intrinsics that are no-ops off target): usable on the
 # host too, e.g. by board code that is tested against simulated register blocks.

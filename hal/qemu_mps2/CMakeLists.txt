@@ -1,49 +1,8 @@
-# QEMU mps2-an386 board (Cortex-M4F) and the frame-replay harness (README.md).
-#
-# replay/ is portable (firmware rules, no OS, no heap) and builds everywhere: the images run
-# it on the emulated target, the host twin in the host builds.
-add_library(fleet_replay_core STATIC
-    replay/src/replay_file.cpp
-    replay/src/replay_port.cpp
-    replay/src/replay_config.cpp
-    replay/src/replay_run.cpp
-    replay/src/replay_session.cpp
-    replay/src/run_uav.cpp
-    replay/src/run_ugv.cpp
-    replay/src/run_monitor.cpp)
-target_include_directories(fleet_replay_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay/include)
-target_link_libraries(fleet_replay_core PUBLIC fleet_firmware)
-fleet_firmware_options(fleet_replay_core)
+# QEMU mps2-an386 (Cortex-M4F) board support: the CMSDK timer, the memory map and IcountClock
+# (hal::Clock on timer 0), header-only and usable on the host too, and the board's linker
+# script. The images, their bring-up and the replay harness are in targets/qemu_mps2.
+add_library(fleet_qemu_mps2 INTERFACE)
+target_include_directories(fleet_qemu_mps2 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fleet_qemu_mps2 INTERFACE fleet_hal fleet_cortex_m_headers)
 
-# Board headers (register blocks, memory map): usable on the host too.
-add_library(fleet_qemu_mps2_headers INTERFACE)
-target_include_directories(fleet_qemu_mps2_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/board/include)
-target_link_libraries(fleet_qemu_mps2_headers INTERFACE fleet_cortex_m_headers fleet_replay_core)
-
-if(NOT CMAKE_CROSSCOMPILING)
-    # Host side: prepare a replay (config + input from a mission's bus log) and the twin.
-    add_executable(fleet_replay_prepare host/replay_prepare.cpp)
-    target_link_libraries(fleet_replay_prepare PRIVATE fleet_replay_core fleet_sim_core)
-    target_compile_options(fleet_replay_prepare PRIVATE -Wall -Wextra -Wshadow)
-    add_executable(fleet_replay_host host/replay_host.cpp)
-    target_link_libraries(fleet_replay_host PRIVATE fleet_replay_core fleet_hal_linux)
-    target_compile_options(fleet_replay_host PRIVATE -Wall -Wextra -Wshadow)
-    return()
-endif()
-
-# Target: one image per role, same main(), the role fixed at compile time.
-# OBJECT: the fault handlers and the IRQ table override the startup file's weak symbols, so
-# they must always be linked (an archive member would only be pulled in by a reference).
-add_library(fleet_qemu_mps2_board OBJECT board/board.cpp board/semihosting.cpp board/calibration.cpp)
-target_link_libraries(fleet_qemu_mps2_board PUBLIC fleet_qemu_mps2_headers)
-fleet_firmware_options(fleet_qemu_mps2_board)
-
-set(FLEET_QEMU_LD ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
-foreach(role uav ugv monitor)
-    string(TOUPPER ${role} ROLE)
-    fleet_add_firmware_image(fleet_${role}_qemu
-        LINKER_SCRIPT ${FLEET_QEMU_LD}
-        SOURCES board/image_main.cpp
-        LIBS fleet_qemu_mps2_board fleet_replay_core)
-    target_compile_definitions(fleet_${role}_qemu PRIVATE FLEET_QEMU_ROLE_${ROLE})
-endforeach()
+set(FLEET_QEMU_MPS2_LD ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld CACHE INTERNAL "Linker script of the mps2-an386 board")

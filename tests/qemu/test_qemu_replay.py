@@ -19,7 +19,7 @@ def main():
     ap.add_argument("--host-build", required=True)
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
-    image_dir = Path(a.target_build) / "hal" / "qemu_mps2"
+    image_dir = Path(a.target_build) / "targets" / "qemu_mps2"
     missing = [i for i in IMAGES if not (image_dir / i).is_file()]
     if missing:
         print(f"FAIL: QEMU image(s) {', '.join(missing)} missing in {image_dir}. Build the cross build first:\n"

@@ -1,4 +1,4 @@
-// Replay file format, config blob and replay port (hal/qemu_mps2/replay): what the QEMU
+// Replay file format, config blob and replay port (targets/qemu_mps2/replay): what the QEMU
 // images and the host twin read and write. Round trips, and every kind of damaged file
 // rejected with its counter - never a crash, never a record beyond the damage.
 #include <cstring>

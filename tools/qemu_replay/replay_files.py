@@ -1,4 +1,4 @@
-"""Reader of the replay file format (hal/qemu_mps2/replay/include/replay/replay_file.hpp).
+"""Reader of the replay file format (targets/qemu_mps2/replay/include/replay/replay_file.hpp).
 
   header  b"FLRP" kind:u8 version:u8 role:u8 index:u8
   records tag:u8 body ...   0x01 input frame, 0x02 output frame, 0x03 step, 0x04 blob

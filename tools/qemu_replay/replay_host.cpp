@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     hal::lnx::PosixClock monotonic;
     const hal::Clock& clock = clock_name == "counter" ? static_cast<const hal::Clock&>(counter) : monotonic;
     static char text[4096];
-    fleet::monitor::TextBuffer summary(text, sizeof text);
+    fleet::core::TextBuffer summary(text, sizeof text);
     summary.add("executable=fleet_replay_host\nclock=").add(clock_name.c_str()).add("\n");
     const Runners runners{run_uav, run_ugv, run_monitor};
     int code = replay_session(SessionIo{config, validate, input, output, steps}, runners, clock, summary);

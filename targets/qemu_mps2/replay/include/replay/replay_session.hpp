@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "hal/clock.hpp"
-#include "monitor/text_buffer.hpp"
+#include "core/text_buffer.hpp"
 #include "replay/byte_stream.hpp"
 #include "replay/replay_run.hpp"
 
@@ -38,6 +38,6 @@ constexpr int kExitWrongRole = 5;
 
 /// Runs the session; appends "key=value" lines to `summary`. Returns the exit code.
 int replay_session(const SessionIo& io, const Runners& runners, const hal::Clock& cpu_clock,
-                   monitor::TextBuffer& summary);
+                   core::TextBuffer& summary);
 
 }  // namespace fleet::replay

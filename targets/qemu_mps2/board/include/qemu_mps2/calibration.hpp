@@ -7,7 +7,7 @@
 // clock; DWT_CTRL.NOCYCCNT tells whether QEMU models a cycle counter.
 #include <cstdint>
 
-#include "monitor/text_buffer.hpp"
+#include "core/text_buffer.hpp"
 
 namespace qemu_mps2 {
 
@@ -23,6 +23,6 @@ struct Calibration {
 /// Runs the measurement (a few million instructions). Timer 0 must be running.
 Calibration calibrate();
 
-void format_calibration(const Calibration& c, fleet::monitor::TextBuffer& out);
+void format_calibration(const Calibration& c, fleet::core::TextBuffer& out);
 
 }  // namespace qemu_mps2

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace fleet::monitor {
+namespace fleet::core {
 
 class TextBuffer {
 public:
@@ -43,4 +43,4 @@ private:
     std::size_t len_ = 0;
 };
 
-}  // namespace fleet::monitor
+}  // namespace fleet::core

@@ -30,7 +30,7 @@ constexpr const char* kImage =
 int main() {
     using namespace fleet::replay;
     namespace sh = qemu_mps2::semihost;
-    fleet::monitor::TextBuffer summary(summary_text, sizeof summary_text);
+    fleet::core::TextBuffer summary(summary_text, sizeof summary_text);
     summary.add("executable=").add(kImage).add("\nclock=cmsdk_timer0\n");
     qemu_mps2::format_calibration(qemu_mps2::calibrate(), summary);
 

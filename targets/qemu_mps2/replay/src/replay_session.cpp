@@ -6,7 +6,7 @@ namespace {
 constexpr std::uint32_t kSpecCapacity = 16384;  // specs/phi.sastl is ~3.5 KB
 char spec_text[kSpecCapacity];
 
-void add_counters(monitor::TextBuffer& out, const char* prefix, const ReadCounters& c) {
+void add_counters(core::TextBuffer& out, const char* prefix, const ReadCounters& c) {
     const auto line = [&](const char* key, std::uint32_t v) { out.add(prefix).add(key).add("=").add(v).add("\n"); };
     line("bad_header", c.bad_header);
     line("truncated", c.truncated);
@@ -19,7 +19,7 @@ void add_counters(monitor::TextBuffer& out, const char* prefix, const ReadCounte
 }  // namespace
 
 int replay_session(const SessionIo& io, const Runners& runners, const hal::Clock& cpu_clock,
-                   monitor::TextBuffer& summary) {
+                   core::TextBuffer& summary) {
     static ReplayConfig config;  // three node configs: keep them off the stack
     ReadCounters config_counters;
     const ConfigStatus cs = read_config(io.config, config, spec_text, kSpecCapacity, config_counters);

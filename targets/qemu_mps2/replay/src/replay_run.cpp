@@ -27,7 +27,7 @@ bool validate_input(ByteSource& source, Role role, std::uint8_t index, std::uint
     return ok;
 }
 
-void format_report(const RunReport& r, const ReplayConfig& c, monitor::TextBuffer& out) {
+void format_report(const RunReport& r, const ReplayConfig& c, core::TextBuffer& out) {
     const auto line = [&out](const char* key, std::uint32_t v) { out.add(key).add("=").add(v).add("\n"); };
     out.add("role=").add(role_name(c.role)).add("\n");
     line("index", c.index);

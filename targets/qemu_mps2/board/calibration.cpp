@@ -49,7 +49,7 @@ Calibration calibrate() {
     return c;
 }
 
-void format_calibration(const Calibration& c, fleet::monitor::TextBuffer& out) {
+void format_calibration(const Calibration& c, fleet::core::TextBuffer& out) {
     const auto line = [&out](const char* key, std::uint32_t v) { out.add(key).add("=").add(v).add("\n"); };
     line("cal_loop_instructions", c.loop_instructions);
     line("cal_timer_ticks", c.timer_ticks);

@@ -12,7 +12,7 @@
 #include <new>
 
 #include "hal/clock.hpp"
-#include "monitor/text_buffer.hpp"
+#include "core/text_buffer.hpp"
 #include "replay/replay_config.hpp"
 #include "replay/replay_file.hpp"
 #include "replay/replay_port.hpp"
@@ -55,7 +55,7 @@ RunStatus run_monitor(const ReplayConfig& config, ReplayReader& input, ReplayWri
                       const hal::Clock& cpu_clock, RunReport& report);
 
 /// "key=value" lines of the report (the runner reads them).
-void format_report(const RunReport& report, const ReplayConfig& config, monitor::TextBuffer& out);
+void format_report(const RunReport& report, const ReplayConfig& config, core::TextBuffer& out);
 
 /// The loop every role shares (header-only so each role instantiates its own node type).
 template <class Node>
