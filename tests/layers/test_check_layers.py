@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""tools/layers/check_layers on copies of the tree: the clean copy passes, and every injected
-upward or sideways include, unknown folder and bad rule is reported with its file:line."""
+"""tools/layers/check_layers on copies of the tree: the clean copy passes; in a copy with every
+injection below, each upward or sideways include and the folder without a rule is reported
+with its file:line; rules naming an unknown component are refused."""
 import argparse
 import json
 import shutil
@@ -11,7 +12,7 @@ from pathlib import Path
 # (file to append to, line appended, text the report must contain)
 INJECTIONS = [
     ("firmware/coverage/grid.hpp", '#include "nodes/uav_node.hpp"',
-     'firmware/coverage/grid.hpp:'),
+     '(firmware/nodes): firmware/coverage may include firmware/core'),
     ("firmware/planner/ugv_planner.hpp", '#include "core/e2e.hpp"',
      '(firmware/core): firmware/planner may include nothing else'),
     ("firmware/core/e2e.hpp", '#include "apps/node_params.hpp"',
@@ -66,25 +67,30 @@ def main():
     if code != 0:
         failures.append(f"clean copy: exit {code}, expected 0\n{out}")
 
-    for rel, line, expect in INJECTIONS:
-        copy_tree(root, tree, rules)
+    # Every injection into one copy, one run: each must be reported on its own line.
+    copy_tree(root, tree, rules)
+    for rel, line, _ in INJECTIONS:
         with open(tree / rel, "a") as f:
             f.write("\n" + line + "\n")
-        code, out = run(checker, tree, rules)
-        if code != 1 or expect not in out or rel not in out:
-            failures.append(f"{rel} += {line}: exit {code}, expected 1 and '{expect}'\n{out}")
-        else:
-            print(f"caught: {rel} += {line}")
-
     # A folder without a row in the rules is a violation, not silently unchecked.
-    copy_tree(root, tree, rules)
     (tree / "firmware/newcap").mkdir()
     (tree / "firmware/newcap/x.hpp").write_text('#pragma once\n')
     code, out = run(checker, tree, rules)
-    if code != 1 or "firmware/newcap/x.hpp: belongs to no component" not in out:
-        failures.append(f"unclassified folder: exit {code}\n{out}")
-    else:
+    if code != 1:
+        failures.append(f"injected copy: exit {code}, expected 1\n{out}")
+    lines = out.splitlines()
+    for rel, line, expect in INJECTIONS:
+        target = line.split(None, 1)[1].strip('"<>')
+        if any(l.startswith(rel + ":") and target in l and expect in l for l in lines):
+            print(f"caught: {rel} += {line}")
+        else:
+            failures.append(f"{rel} += {line}: not reported with '{expect}'")
+    if any(l.startswith("firmware/newcap/x.hpp: belongs to no component") for l in lines):
         print("caught: firmware/newcap/x.hpp (no component)")
+    else:
+        failures.append("firmware/newcap/x.hpp (no component) not reported")
+    if len([l for l in lines if l.startswith(("firmware/", "hal/", "sim_host/"))]) != len(INJECTIONS) + 1:
+        failures.append(f"expected exactly {len(INJECTIONS) + 1} violations\n{out}")
 
     # Rules that name an unknown component are refused (exit 2).
     bad = json.loads(rules.read_text())
