@@ -201,6 +201,8 @@ def _load_dbc_with_canmatrix(path):
         db = formats.loadp_flat(str(path))
     out = {}
     for f in db.frames:
+        if (f.attribute("SecOcAuthOf", db) or "").strip('"'):
+            continue  # a SecOC authenticator (firmware/secoc): a MAC, no E2E header; not spoken here
         family = f.attribute("FleetFamily", db) or f.name
         family = family.strip('"') if isinstance(family, str) else f.name
         instance = int(f.attribute("FleetInstance", db) or 0)
