@@ -1,6 +1,7 @@
 # Linux implementations of the HAL seams: CLOCK_MONOTONIC clock and SocketCAN port.
 add_library(fleet_hal_linux STATIC
     src/posix_clock.cpp
+    src/socketcan_error.cpp
     src/socketcan_filter.cpp
     src/socketcan_port.cpp)
 target_include_directories(fleet_hal_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

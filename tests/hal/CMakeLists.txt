@@ -12,6 +12,7 @@ fleet_add_cpputest(test_hal_loopback LABEL hal
 fleet_add_cpputest(test_hal_linux LABEL hal
     SOURCES
         test_posix_clock.cpp
+        test_socketcan_error.cpp
         test_socketcan_filter.cpp
         test_socketcan_port.cpp
     LIBS fleet_hal_linux)

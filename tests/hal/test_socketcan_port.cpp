@@ -128,3 +128,32 @@ TEST(SocketCanPort, ErrorPathsDoNotAllocate) {
     LONGS_EQUAL(0, static_cast<long>(window.allocations()));
     CHECK_EQUAL(300u, port.counters().io_errors);
 }
+
+TEST(SocketCanPort, WakeFiltersAreCheckedAndStoredWhileClosed) {
+    SocketCanPort port("nosuchcan9", clock);
+    const CanFilter sync[] = {{0x010u, 0x7FFu}};
+    CHECK(CanStatus::Ok == port.set_wake_filters(sync, 1));
+    CanFilter many[SocketCanPort::kMaxWakeFilters + 1] = {};
+    for (CanFilter& f : many) f = sync[0];
+    CHECK(CanStatus::TooMany == port.set_wake_filters(many, SocketCanPort::kMaxWakeFilters + 1));
+    CHECK(CanStatus::Invalid == port.set_wake_filters(nullptr, 1));
+    // Accept-all would wake on every frame: what the wake socket is there to avoid.
+    const CanFilter all[] = {{0, 0}};
+    CHECK(CanStatus::Invalid == port.set_wake_filters(all, 1));
+    const CanFilter too_wide[] = {{0x800u, 0xFFFu}};
+    CHECK(CanStatus::Invalid == port.set_wake_filters(too_wide, 1));
+    CHECK(CanStatus::Ok == port.set_wake_filters(nullptr, 0));
+    CHECK_FALSE(port.open());  // a missing interface fails as before, wake socket or not
+    CHECK(contains(port.last_error(), "nosuchcan9"));
+}
+
+TEST(SocketCanPort, BatchedSendOnAClosedPortIsRefusedNotQueued) {
+    SocketCanPort port("nosuchcan9", clock);
+    port.set_tx_batching(true);
+    CHECK(CanStatus::IoError == port.send(make_frame(0x100)));
+    CHECK_EQUAL(0u, port.tx_queued());
+    CHECK(CanStatus::Invalid == port.send(make_frame(0x100, 9)));
+    CHECK(CanStatus::Ok == port.flush());  // nothing queued: nothing to fail
+    CHECK_EQUAL(1u, port.counters().io_errors);
+    CHECK_EQUAL(1u, port.counters().tx_invalid);
+}

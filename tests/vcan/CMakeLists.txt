@@ -13,3 +13,13 @@ if(FLEET_VCAN_TESTS)
             ${CMAKE_CURRENT_BINARY_DIR}/exchange 4000)
     set_tests_properties(vcan_two_process_exchange PROPERTIES LABELS "vcan;release" TIMEOUT 300)
 endif()
+
+add_executable(batch_peer batch_peer.cpp)
+target_link_libraries(batch_peer PRIVATE fleet_hal_linux)
+
+if(FLEET_VCAN_TESTS)
+    add_test(NAME vcan_batched_lockstep
+        COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan --
+            ${CMAKE_CURRENT_SOURCE_DIR}/run_batch.sh $<TARGET_FILE:batch_peer> ${CMAKE_CURRENT_BINARY_DIR}/batch 300)
+    set_tests_properties(vcan_batched_lockstep PROPERTIES LABELS "vcan;release" TIMEOUT 300)
+endif()
