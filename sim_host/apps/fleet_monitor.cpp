@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime_loop.hpp"
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
+    fleet::sim::batch_as_node(port);
     std::vector<monitor::Cell> cells(nodes::MonitorNode::kHostCells);
     auto node = std::make_unique<nodes::MonitorNode>(sim::monitor_config(s), *spec, port, clock, cells.data(),
                                                      nodes::MonitorNode::kHostCells);
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
         if (st == hal::CanStatus::Timeout) return 3;
         if (st == hal::CanStatus::Ok) loop.step(f, [&] { node->on_frame(f); });
     }
+    port.flush();  // the final report
     if (!loop.finish()) return 2;
     for (std::uint8_t k = 0; k < node->engine().formula_count(); ++k) {
         const monitor::FormulaReport& r = node->engine().report(k);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime_loop.hpp"
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(4u << 20);
+    fleet::sim::batch_as_node(port);
     const auto i = static_cast<std::uint8_t>(index);
     std::unique_ptr<nodes::UavNode<100>> uav;
     std::unique_ptr<nodes::UgvNode> ugv;
@@ -65,7 +67,10 @@ int main(int argc, char** argv) {
     bool ended = false;
     while (!fleet::sim::stop_requested() && !ended) {
         const hal::CanStatus st = loop.receive(port, f);
-        if (st == hal::CanStatus::Timeout) return 3;
+        if (st == hal::CanStatus::Timeout) {
+            fleet::sim::report_port(stderr, "fleet_node", port);
+            return 3;
+        }
         if (st != hal::CanStatus::Ok) continue;
         loop.step(f, [&] {
             if (uav) uav->on_frame(f);
@@ -73,6 +78,7 @@ int main(int argc, char** argv) {
         });
         ended = uav ? uav->mission_ended() : ugv->mission_ended();  // only a fresh, accepted SYNC ends it
     }
+    port.flush();  // the last step's frames
     if (!loop.finish()) return 2;
     const core::StepStats& stats = uav ? uav->step_stats() : ugv->step_stats();
     const std::uint32_t rejects = uav ? uav->rejects().total() : ugv->rejects().total();

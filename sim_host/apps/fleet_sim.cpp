@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime.hpp"
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
+    fleet::sim::batch_as_time_master(port);
     if (!port.open()) {
         std::fprintf(stderr, "fleet_sim: %s\n", port.last_error());
         return 2;
@@ -82,7 +84,7 @@ int main(int argc, char** argv) {
         while ((realtime || !core.outputs_complete(tick)) && !fleet::sim::stop_requested()) {
             const hal::CanStatus st = port.receive_until(f, deadline);
             if (st == hal::CanStatus::Timeout) break;
-            if (st == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
+            if (st == hal::CanStatus::Ok) core.on_frame(f, 0);  // no bus log here (candump's): no clock read
         }
         core.finish_tick(tick);
         if (tick % 100 == 0 || tick + 1 == ticks) {

@@ -34,6 +34,10 @@ public:
     /// Next frame; Timeout after a minute without any (the time master is gone), Empty when
     /// the own timer expired first (real time: a late release, counted).
     hal::CanStatus receive(hal::CanPort& port, hal::CanFrame& f) {
+        // A frame already taken from the bus (a batched port drains the tick at once) is
+        // served without a clock read: under User-Mode Linux every clock read is a syscall.
+        const hal::CanStatus ready = port.receive(f);
+        if (ready != hal::CanStatus::Empty) return ready;
         const hal::TimeNs now = clock_.now_ns();
         const hal::TimeNs idle_deadline = now + 60 * hal::kNsPerS;
         const bool timer = realtime_ && released_ && next_release_ns_ < idle_deadline;
@@ -41,7 +45,7 @@ public:
         // Waited for in slices: a stop signal that lands just before the wait starts (the
         // flag is set, no EINTR) ends the wait within one slice, not at the deadline.
         hal::CanStatus st = hal::CanStatus::Timeout;
-        for (hal::TimeNs t = clock_.now_ns(); !stop_requested(); t = clock_.now_ns()) {
+        for (hal::TimeNs t = now; !stop_requested(); t = clock_.now_ns()) {
             const hal::TimeNs slice_end = t + kStopSliceNs < until ? t + kStopSliceNs : until;
             st = port.receive_until(f, slice_end);
             if (st != hal::CanStatus::Timeout || slice_end >= until) break;
@@ -62,9 +66,12 @@ public:
     template <class OnFrame>
     void step(const hal::CanFrame& f, OnFrame&& on_frame) {
         const long tick = StepTimingLog::sync_tick(f);
+        if (tick < 0) {  // only a SYNC runs a step: nothing to time
+            on_frame();
+            return;
+        }
         const hal::TimeNs start = clock_.now_ns();
         on_frame();
-        if (tick < 0) return;
         const hal::TimeNs end = clock_.now_ns();
         if (!released_) {
             released_ = true;
