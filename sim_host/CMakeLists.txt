@@ -31,6 +31,9 @@ add_executable(fleet_node apps/fleet_node.cpp)
 target_link_libraries(fleet_node PRIVATE fleet_sim_core fleet_hal_linux)
 add_executable(fleet_monitor apps/fleet_monitor.cpp)
 target_link_libraries(fleet_monitor PRIVATE fleet_sim_core fleet_hal_linux)
+# The bus recorder of tools/mission_on_bus: candump -L lines, read in batches.
+add_executable(fleet_bus_record apps/fleet_bus_record.cpp)
+target_link_libraries(fleet_bus_record PRIVATE fleet_candump)
 
 # Monte Carlo: seeded in-process missions in parallel, the paper's Tables 1 and 2.
 find_package(Threads REQUIRED)
