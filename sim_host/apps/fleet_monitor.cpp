@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime_loop.hpp"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
     const hal::Clock& step_clock = sim::realtime_requested(args) ? static_cast<const hal::Clock&>(clock) : cpu_clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
+    fleet::sim::batch_as_node(port, secoc.on);
     std::unique_ptr<secoc::SecOcPort> secoc_port;
     hal::CanPort& bus = sim::secoc_port_for(port, secoc, secoc_port);
     std::vector<monitor::Cell> cells(nodes::MonitorNode::kHostCells);
@@ -69,6 +71,7 @@ int main(int argc, char** argv) {
         if (st == hal::CanStatus::Timeout) return 3;
         if (st == hal::CanStatus::Ok) loop.step(f, [&] { node->on_frame(f); });
     }
+    port.flush();  // the final report
     if (!loop.finish()) return 2;
     for (std::uint8_t k = 0; k < node->engine().formula_count(); ++k) {
         const monitor::FormulaReport& r = node->engine().report(k);

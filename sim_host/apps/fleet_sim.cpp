@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime.hpp"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
     hal::lnx::PosixClock clock;
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
+    fleet::sim::batch_as_time_master(port, secoc.on);
     if (!port.open()) {
         std::fprintf(stderr, "fleet_sim: %s\n", port.last_error());
         return 2;
@@ -88,7 +90,7 @@ int main(int argc, char** argv) {
         while ((realtime || !core.outputs_complete(tick)) && !fleet::sim::stop_requested()) {
             const hal::CanStatus st = bus.receive_until(f, deadline);
             if (st == hal::CanStatus::Timeout) break;
-            if (st == hal::CanStatus::Ok) core.on_frame(f, clock.now_ns());
+            if (st == hal::CanStatus::Ok) core.on_frame(f, 0);  // no bus log here (candump's): no clock read
         }
         core.finish_tick(tick);
         if (tick % 100 == 0 || tick + 1 == ticks) {
