@@ -1,4 +1,4 @@
-# Compile rules every firmware/ target follows (DESIGN §7): portable C++17,
+# Compile rules every firmware/ target follows (docs/design.md §7): portable C++17,
 # single precision, no exceptions, no RTTI, Eigen without malloc, warnings are errors.
 function(fleet_firmware_options target)
     target_compile_features(${target} PUBLIC cxx_std_17)

@@ -1,4 +1,4 @@
-# Portable, allocation-free node code (DESIGN §2). One folder per capability, one library per
+# Portable, allocation-free node code (docs/design.md §2). One folder per capability, one library per
 # folder; each library links only the capabilities it may use (docs/design.md §2).
 #
 # Sources include as "<capability>/<file>.hpp". So that a capability sees only what it links,

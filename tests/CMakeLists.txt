@@ -11,7 +11,7 @@ target_link_options(fleet_test_support INTERFACE
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free)
 
 # fleet_add_cpputest(<name> LABEL <capability> SOURCES ... [LIBS ...])
-# One CppUTest binary, registered with CTest under the capability label (DESIGN §7).
+# One CppUTest binary, registered with CTest under the capability label (docs/design.md §7).
 function(fleet_add_cpputest name)
     cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})

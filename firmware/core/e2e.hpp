@@ -1,5 +1,5 @@
 #pragma once
-// End-to-end protection of one CAN frame (DESIGN §5, AUTOSAR E2E profile-1 style):
+// End-to-end protection of one CAN frame (docs/design.md §5, AUTOSAR E2E profile-1 style):
 // byte 0 = CRC-8 over the Data ID (the 11-bit CAN ID, low byte first) and data
 // bytes 1..DLC-1; byte 1 bits 0..3 = alive counter. The Data ID in the CRC makes
 // a frame sent under the wrong ID fail its check (masquerade detection).

@@ -1,7 +1,7 @@
 #pragma once
 // Receive side of one frame family: decode, E2E sequence check per sender, and the
 // latest accepted value per vehicle index. Stored by index, so what a node computes
-// after SYNC does not depend on the order frames arrived in (DESIGN §6).
+// after SYNC does not depend on the order frames arrived in (docs/design.md §6).
 // Fixed capacity (the family's instance count); no allocation.
 #include <cstdint>
 

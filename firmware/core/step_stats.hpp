@@ -1,5 +1,5 @@
 #pragma once
-// Statically allocated statistics of a fixed-rate step (DESIGN §6): count, min, max,
+// Statically allocated statistics of a fixed-rate step (docs/design.md §6): count, min, max,
 // mean and variance (Welford), deadline overruns and a log2 histogram of the step time.
 // Times come from a CPU clock separate from simulated time (DWT on the target,
 // CLOCK_MONOTONIC on the host, icount under QEMU). O(1) per record, no allocation.

@@ -1,12 +1,12 @@
 #pragma once
 // Parameters of the coverage layer (paper §3.2, §4). Defaults are the paper's where it
 // gives them (beta, lambda, r_s, r_c, kappa_a); speed and rate limits and the control
-// period are ours (the paper leaves them open; DESIGN §4) and come from the scenario.
+// period are ours (the paper leaves them open; docs/design.md §4) and come from the scenario.
 #include <cstdint>
 
 namespace fleet::coverage {
 
-/// Which UAVs bound a UAV's Voronoi cell (DESIGN §4).
+/// Which UAVs bound a UAV's Voronoi cell (docs/design.md §4).
 enum class NeighbourMode : std::uint8_t {
     Bus,    ///< every UAV heard on the bus: the cells partition Q exactly
     Range,  ///< paper: only UAVs within r_c; cells of far-apart UAVs may overlap

@@ -26,7 +26,7 @@ SignalAdd SignalSet::add(const Signal& s) {
         return SignalAdd::Full;
     }
     // Kept sorted by index: the density table then sums in the same order whatever the
-    // order the signals were learnt in (bit-identical runs across transports, DESIGN §6).
+    // order the signals were learnt in (bit-identical runs across transports, docs/design.md §6).
     std::uint8_t pos = count_;
     while (pos > 0 && signals_[pos - 1].index > s.index) {
         signals_[pos] = signals_[pos - 1];

@@ -1,5 +1,5 @@
 #pragma once
-// The cell of UAV i as grid rows: V_i ∩ disk(x_i, r_s) ∩ Q (DESIGN §4), where V_i uses
+// The cell of UAV i as grid rows: V_i ∩ disk(x_i, r_s) ∩ Q (docs/design.md §4), where V_i uses
 // the prepared neighbour set. A grid point q belongs to the cell when
 //   |q - x_i| <= r_s, and for every neighbour j: |q - x_i|^2 < |q - x_j|^2,
 //   or |q - x_i|^2 == |q - x_j|^2 and i < j                    (tie rule)

@@ -1,5 +1,5 @@
 #pragma once
-// Compile-time capacities of the SaSTL monitor (DESIGN §7). A spec or population beyond any of
+// Compile-time capacities of the SaSTL monitor (docs/design.md §7). A spec or population beyond any of
 // them is rejected when it is loaded (parser, Engine::begin), never truncated.
 #include <cstdint>
 #include <type_traits>

@@ -2,7 +2,7 @@
 // The last kDepth values one sender delivered, each tagged with the tick it belongs to (the
 // frame's 8-bit TickEcho). An Inbox keeps only the latest value, so a node that lost a SYNC
 // and takes the missed tick's sample late would read the next tick's value instead; looking
-// the tick up here gives it the value that belongs to that tick (DESIGN §6). Fixed size.
+// the tick up here gives it the value that belongs to that tick (docs/design.md §6). Fixed size.
 #include <cstdint>
 
 namespace fleet::nodes {

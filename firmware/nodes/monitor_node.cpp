@@ -109,7 +109,7 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
     // One sample per tick, also for ticks whose SYNC this node lost (their values come from the
     // tick-tagged histories), so the engine's sample index stays the mission's tick.
     // The last sample is the last planning tick's, also when the SYNC that ends the mission is a
-    // repetition (the time master repeats it until it has every verdict, DESIGN §6).
+    // repetition (the time master repeats it until it has every verdict, docs/design.md §6).
     const std::uint32_t samples_end =
         sync.phase == 2 && config_.end_tick != 0 && config_.end_tick < sync.tick ? config_.end_tick : sync.tick;
     for (std::uint32_t t = states_tick_; has_states_ && !finished_ && t < samples_end; ++t) take_sample(t);
@@ -129,7 +129,7 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
         if (counters_.samples > 0 && sync.tick % kMembersEvery == 0) publish_members();
     }
     step_stats_.record(start, cpu_clock_.now_ns(), start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
-    can::MonStatus st;  // last frame of the tick (DESIGN §6)
+    can::MonStatus st;  // last frame of the tick (docs/design.md §6)
     st.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, 65535u));
     st.step_time_max_us = static_cast<std::uint16_t>(core::saturate(step_stats_.max_ns() / hal::kNsPerUs, 65535u));
     st.overruns = static_cast<std::uint8_t>(core::saturate(step_stats_.overruns(), 255u));

@@ -21,7 +21,7 @@
 //                  one (at most once per second per UGV); phi4 is judged against it;
 //   MON_Robustness_f  every 2nd tick, the engine's bounds [lower, upper] on rho(phi_f, 0);
 //   MON_Members_f  every 5th tick, up to three member values of formula f, in rotation;
-//   MON_Status     last (the time master waits for it, DESIGN §6).
+//   MON_Status     last (the time master waits for it, docs/design.md §6).
 // On the SYNC that ends the mission it closes the trace and sends one MON_Verdict per formula.
 #include <cstdint>
 

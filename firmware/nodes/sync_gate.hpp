@@ -1,5 +1,5 @@
 #pragma once
-// Freshness of the time master's SYNC (DESIGN §6): a SYNC must advance the tick, by at most
+// Freshness of the time master's SYNC (docs/design.md §6): a SYNC must advance the tick, by at most
 // kMaxTickJump (a node that missed more has been declared lost by the time master anyway), and
 // the end of the mission (phase 2) is accepted only at or after the mission's last tick. So a
 // replayed SYNC of a recorded run (an old tick, or a far-ahead one) and a forged early "ended"

@@ -8,7 +8,7 @@ using core::CodecStatus;
 
 namespace {
 // Announcement queues in index order, so what goes out in which tick does not depend on
-// the order detections arrived in within a tick (DESIGN §6).
+// the order detections arrived in within a tick (docs/design.md §6).
 void push_sorted(std::uint8_t* q, std::uint8_t& n, std::uint8_t capacity, std::uint8_t v) {
     if (n == capacity) return;
     std::uint8_t pos = n++;
@@ -123,7 +123,7 @@ void UavNode<N>::on_sync(const can::SimSync& sync) {
     step_stats_.record(start, cpu_clock_.now_ns(), start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
     if (config_.status_period_ticks != 0 && sync.tick % config_.status_period_ticks == 0) send_status();
     // The setpoint is the tick's last frame: once the time master has it, every other
-    // frame this node sent for the tick is on the bus (lockstep, DESIGN §6).
+    // frame this node sent for the tick is on the bus (lockstep, docs/design.md §6).
     if (have_command_) send(command_, setpoint_tx_);
 }
 

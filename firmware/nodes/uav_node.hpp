@@ -1,5 +1,5 @@
 #pragma once
-// UAV node: CAN frames in -> coverage step -> CAN frames out (paper §3.2, DESIGN §6).
+// UAV node: CAN frames in -> coverage step -> CAN frames out (paper §3.2, docs/design.md §6).
 //
 // Inputs (stored by vehicle index, so arrival order within a tick does not matter):
 //   SIM_Sync (the tick trigger), UAV_State of every UAV, its own SIM_SignalSense /

@@ -141,7 +141,7 @@ void UgvNode::on_sync(const can::SimSync& sync) {
     send(st, status_tx_);
     if (sync.phase <= 1) {
         // The setpoint is the tick's last frame: once the time master has it, the status is
-        // on the bus too (lockstep, DESIGN §6).
+        // on the bus too (lockstep, docs/design.md §6).
         can::UgvSetpoint sp;
         sp.vel_x_mps = last_output_.vel_x_mps;
         sp.vel_y_mps = last_output_.vel_y_mps;

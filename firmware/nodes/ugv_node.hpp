@@ -1,5 +1,5 @@
 #pragma once
-// UGV node: CAN frames in -> planning step -> CAN frames out (paper §3.4, DESIGN §6).
+// UGV node: CAN frames in -> planning step -> CAN frames out (paper §3.4, docs/design.md §6).
 //
 // Inputs (stored by vehicle index): SIM_Sync (the tick trigger), UGV_State of every UGV
 // (its own, and its peers' for the inter-UGV rows), the handoff of the UAV whose

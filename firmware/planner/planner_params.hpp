@@ -1,13 +1,13 @@
 #pragma once
 // Parameters of the UGV planner (paper §3.4, §4). kappa_f, the slack penalty kappa and
 // epsilon are the paper's; eta, gamma, the margin, the limits and the rate are ours
-// (DESIGN §4: the paper leaves them open) and come from the scenario file.
+// (docs/design.md §4: the paper leaves them open) and come from the scenario file.
 #include <cstdint>
 
 namespace fleet::planner {
 
 struct PlannerParams {
-    float kappa_f = 2.0f;          ///< attractive gain: u_nom = -kappa_f (x - x*) (eq. 13-15, DESIGN §4)
+    float kappa_f = 2.0f;          ///< attractive gain: u_nom = -kappa_f (x - x*) (eq. 13-15, docs/design.md §4)
     float slack_penalty = 100.0f;  ///< kappa on delta^2 (eq. 21)
     float eta = 4.0f;              ///< log-sum-exp sharpness (eq. 18-19), 1/m
     float gamma = 1.0f;            ///< class-K gain: alpha(b) = gamma b (eq. 20), 1/s

@@ -98,7 +98,7 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
         obstacles_[n_obs++] = inflated;
     }
 
-    // Nominal input: descent of the attractive potential towards x*, saturated (DESIGN §4).
+    // Nominal input: descent of the attractive potential towards x*, saturated (docs/design.md §4).
     float ux_nom = 0.0f, uy_nom = 0.0f;
     if (target_ok) {
         ux_nom = -params_.kappa_f * (in.x_m - in.target_x_m);

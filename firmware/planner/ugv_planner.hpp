@@ -1,5 +1,5 @@
 #pragma once
-// One UGV planning step (paper §3.4, DESIGN §4): the QP of eq. (21)-(22) over
+// One UGV planning step (paper §3.4, docs/design.md §4): the QP of eq. (21)-(22) over
 // z = (u_x, u_y, delta):
 //     minimise |u - u_nom|^2 + kappa delta^2,   u_nom = -kappa_f (x - x*) saturated
 //     s.t.  grad b . u + db/dt >= -gamma b - delta     composite obstacle CBF (eq. 19-20)
@@ -9,7 +9,7 @@
 //           2 (x - x_j) . u >= -gamma_ij (|x - x_j|^2 - d_min^2) / 2   per nearby UGV j
 // The printed APF "gradient" (13)-(15) does not depend on u, so it cannot shape the QP;
 // the intended controller tracks the attractive-potential descent direction u_nom
-// (DESIGN §4). Inter-UGV rows split each pairwise barrier in half, as decentralised
+// (docs/design.md §4). Inter-UGV rows split each pairwise barrier in half, as decentralised
 // barrier certificates do, so each UGV needs only its neighbours' positions.
 // Safe command on failure (invalid input, infeasible QP, iteration limit): brake at
 // the rate limit towards standstill, with a flag. Never a NaN.

@@ -121,7 +121,7 @@ ASSERT(__stack_size % 8 == 0, "__stack_size must be a multiple of 8 (AAPCS stack
 ASSERT(__stack_size >= 256, "__stack_size below 256 bytes: an exception frame with FPU state alone takes 104")
 ASSERT(_ebss <= __stack_bottom, "RAM overflow: .data + .bss reach into the stack region")
 ASSERT(_estack % 8 == 0, "_estack must be 8-byte aligned")
-/* No heap (DESIGN §7). A board that really wants one must not include this file. */
+/* No heap (docs/design.md §7). A board that really wants one must not include this file. */
 ASSERT(!DEFINED(malloc) && !DEFINED(_malloc_r), "malloc is linked into a heap-free image (see the map file)")
 ASSERT(!DEFINED(_sbrk) && !DEFINED(_sbrk_r), "_sbrk is linked into a heap-free image (see the map file)")
 ASSERT(!DEFINED(free) && !DEFINED(_free_r), "free is linked into a heap-free image (see the map file)")

@@ -5,7 +5,7 @@
 // processes (fleet_node), traces into DIR (the bus log is candump's). Lockstep (default):
 // each tick waits for every live node's frames. --realtime: ticks are paced to the wall
 // clock on absolute deadlines; whatever has not arrived by a tick's end is counted missing
-// (late answers are counted too) and the vehicle stops for that tick (DESIGN §6).
+// (late answers are counted too) and the vehicle stops for that tick (docs/design.md §6).
 #include <cstdio>
 #include <filesystem>
 #include <memory>

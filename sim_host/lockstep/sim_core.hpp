@@ -1,5 +1,5 @@
 #pragma once
-// The simulator as a CAN node and time master (DESIGN §6), independent of transport.
+// The simulator as a CAN node and time master (docs/design.md §6), independent of transport.
 // One lockstep tick k:
 //   send_inputs(k)   UAV/UGV states (TickEcho k) and the UAVs' new sightings;
 //   (the driver makes sure they are on the bus)

@@ -23,7 +23,7 @@ SEED = 20070130
 
 
 def worst_case_bits(data_bytes):
-    # Stated here rather than taken from can_rta: 11-bit ID frame, worst-case stuffing (DESIGN §5).
+    # Stated here rather than taken from can_rta: 11-bit ID frame, worst-case stuffing (docs/design.md §5).
     return 55 + 10 * data_bytes
 
 

@@ -96,7 +96,7 @@ TEST(Codecs, RoundTripAtRandomValues) {
 }
 
 TEST(Codecs, ResolutionMeetsDesign) {
-    // DESIGN §5: positions <= 2 mm, velocities <= 1 mm/s.
+    // docs/design.md §5: positions <= 2 mm, velocities <= 1 mm/s.
     for (const FamilyInfo& f : kFamilies) {
         for (std::size_t k = 0; k < f.signal_count; ++k) {
             const SignalInfo& s = f.signals[k];

@@ -1,5 +1,5 @@
 // E2E primitives: the CRC against its published check value and its error detection,
-// alive-counter sequencing on both ends (DESIGN §5).
+// alive-counter sequencing on both ends (docs/design.md §5).
 #include <cstdint>
 #include <cstring>
 

@@ -35,7 +35,7 @@ TEST(LoopbackTiming, FrameBitsMatchWorstCaseStuffingFormula) {
     CHECK_EQUAL(55u, LoopbackBus::frame_bits(0, false));
     CHECK_EQUAL(160u, LoopbackBus::frame_bits(8, true));
     CHECK_EQUAL(80u, LoopbackBus::frame_bits(0, true));
-    // For 11-bit IDs it equals the DBC budget rule 55 + 10 s (DESIGN §5).
+    // For 11-bit IDs it equals the DBC budget rule 55 + 10 s (docs/design.md §5).
     for (std::uint8_t s = 0; s <= 8; ++s) CHECK_EQUAL(55u + 10u * s, LoopbackBus::frame_bits(s, false));
 }
 

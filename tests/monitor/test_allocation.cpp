@@ -1,4 +1,4 @@
-// DESIGN §7: no allocation in the monitor — not when a spec is loaded, not in begin(), not
+// docs/design.md §7: no allocation in the monitor — not when a spec is loaded, not in begin(), not
 // per sample, not in finish() — shown with the allocation counter of tests/support over the
 // shipped specs on a synthetic mission at 10 Hz.
 #include <fstream>

@@ -77,7 +77,7 @@ TEST(PlannerClosedLoop, TwentyTargetsBehindObstaclesAreReachedWithoutCollision) 
     int checked = 0;
     while (checked < 20) {
         const float tx = u(rng), ty = u(rng);
-        bool clear = true;  // targets are UAV positions: never inside an obstacle (DESIGN §4)
+        bool clear = true;  // targets are UAV positions: never inside an obstacle (docs/design.md §4)
         for (const auto& o : kObstacles) clear = clear && std::hypot(tx - o.x_m, ty - o.y_m) > o.radius_m + 2.0f;
         if (!clear) continue;
         const Run r = drive(tx, ty, kObstacles, 3, params);

@@ -2,7 +2,7 @@
 //  - with SecOC on the traces and the report are byte-identical to SecOC off, and the bus log
 //    (what the simulator hears) has the same frames at the same times: a protected frame is
 //    handed up when its authenticator arrives, so within a delivery it can come after
-//    unprotected frames it used to precede (nodes do not depend on that order, DESIGN §6);
+//    unprotected frames it used to precede (nodes do not depend on that order, docs/design.md §6);
 //  - forged SYNC, setpoint, advice and robustness frames with a valid CRC and every alive
 //    counter (so one of them is the one receivers expect) move the mission with SecOC off and
 //    change nothing with it on;

@@ -1,4 +1,4 @@
-# Benchmarks (DESIGN §7): Google Benchmark programs, one per capability, bench_<capability>.
+# Benchmarks (docs/design.md §7): Google Benchmark programs, one per capability, bench_<capability>.
 # They print figures (--benchmark_format=json for machines) and are never tests.
 find_package(benchmark REQUIRED)
 

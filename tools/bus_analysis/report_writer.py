@@ -30,7 +30,7 @@ def markdown(report):
         + f". {s['messages_on_bus']} of the DBC's {s['messages_in_dbc']} messages are on the bus "
         "(instances beyond the fleet are reserved IDs, never sent).")
     add("- Frame time: C = (55 + 10·s) bit times, s = data bytes (11-bit ID, worst-case bit stuffing, "
-        "3-bit interframe space included; DESIGN §5, Davis et al. 2007 eq. 3).")
+        "3-bit interframe space included; docs/design.md §5, Davis et al. 2007 eq. 3).")
     add("- Response times: Davis, Burns, Bril, Lukkien 2007, eq. 12–15: blocking by the longest "
         "lower-priority frame, level-m busy period, every instance q in it. "
         f"Queuing jitter {s['jitter_desc']}; deadline = {s['deadline_factor']} × period.")

@@ -1,4 +1,4 @@
-"""The fleet's CAN plan (DESIGN §5) as data: every frame family, its signals and rates.
+"""The fleet's CAN plan (docs/design.md §5) as data: every frame family, its signals and rates.
 
 tools/dbc/generate_dbc.py turns this into can_dbc/fleet.dbc, the committed single
 source of truth that the C++ codecs are generated from. Edit here, regenerate, commit both.
@@ -26,7 +26,7 @@ SECOC_AUTH_OFFSET = 0x480
 SECOC_PROTECTED = ("SIM_Sync", "UAV_Setpoint", "UGV_Setpoint", "UAV_State", "UGV_State", "UAV_Handoff", "MON_Advice",
                    "MON_Target", "MON_Robustness", "MON_Verdict", "MON_Members")
 
-# Resolutions fixed by DESIGN §5: positions <= 2 mm, velocities <= 1 mm/s.
+# Resolutions fixed by docs/design.md §5: positions <= 2 mm, velocities <= 1 mm/s.
 POS_FACTOR = 0.002
 POS_OFFSET = -15.5   # 16 bits x 2 mm = 131.07 m: Q = [0, 100] m plus 15.5 m either side
 POS_MIN, POS_MAX = -15.5, 115.5
@@ -104,7 +104,7 @@ def families():
     f = []
     add = f.append
     add(Family("SIM_Sync", 0x010, 1, "SIM", 100, "Cyclic",
-               "Time master tick (DESIGN §6): nodes compute their step after SYNC", [
+               "Time master tick (docs/design.md §6): nodes compute their step after SYNC", [
                    Signal("Tick", 32, maximum=4294967295, comment="tick number since mission start"),
                    Signal("TickPeriod", 10, minimum=1, maximum=1000, unit="ms", comment="simulated time per tick"),
                    Signal("Phase", 2, maximum=2, comment="0 coverage [0,t_c), 1 planning [t_c,t_f], 2 ended"),
@@ -232,7 +232,7 @@ def families():
         Signal("RxRejected", 8, maximum=255, comment="frames rejected by E2E/range checks (saturating)"),
     ]
     add(Family("UAV_Status", 0x400, FLEET_UAVS, "UAV_{i}", 1000, "Cyclic",
-               "UAV node health and step timing (DESIGN §6)", status_fields()))
+               "UAV node health and step timing (docs/design.md §6)", status_fields()))
     add(Family("UGV_Status", 0x420, FLEET_UGVS, "UGV_{i}", 100, "Cyclic",
                "UGV planner status: QP outcome and step timing", [
                    Signal("Slack", 12, 0.001, 0.0, 0.0, 4.095, comment="QP slack delta (eq. 21-22)"),

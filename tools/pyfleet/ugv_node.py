@@ -4,7 +4,7 @@
   ugv_node.py --scenario FILE --index I [--iface vcan0] [--ready-file PATH] [--role ugv] [--timing F]
 
 Takes fleet_node's arguments, so tools/mission_on_bus can start it instead of the firmware
-(FLEET_REPLACE_UGV=I:tools/pyfleet/ugv_node.py). Per lockstep tick (DESIGN §6) it hears
+(FLEET_REPLACE_UGV=I:tools/pyfleet/ugv_node.py). Per lockstep tick (docs/design.md §6) it hears
 UGV_State_I and SIM_Sync, and answers with UGV_Status_I then UGV_Setpoint_I (TickEcho = tick
 mod 256), E2E-protected; the time master waits for that setpoint.
 
