@@ -22,3 +22,4 @@ target_include_directories(test_lossy_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/mi
 target_compile_definitions(test_lossy_bus PRIVATE
     FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
     FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+fleet_add_cpputest(test_sync_silence LABEL reliability SOURCES test_sync_silence.cpp LIBS fleet_firmware)

@@ -6,6 +6,7 @@
 // receive_until), woken by the CAN RX interrupt or SysTick.
 #include <cstdint>
 
+#include "core/sync_silence.hpp"
 #include "fleet_can/codecs.hpp"
 #include "images/image_status.hpp"
 #include "images/static_instance.hpp"
@@ -40,7 +41,7 @@ inline void try_start_can() {
     else fleet_image_status.faults |= kFaultCanStart;
 }
 
-inline void housekeeping(std::uint32_t& periods_since_sync) {
+inline void housekeeping(core::SyncSilenceWatchdog& sync_watchdog) {
     stm32f446::BxCanPort& can = stm32f446::board::can();
     ++fleet_image_status.housekeeping_ticks;
     stm32f446::board::refresh_watchdog();
@@ -48,7 +49,7 @@ inline void housekeeping(std::uint32_t& periods_since_sync) {
     can.poll();
     if (can.stats().bus_off) fleet_image_status.faults |= kFaultBusOff;
     else fleet_image_status.faults &= ~kFaultBusOff;
-    if (++periods_since_sync == kSyncSilencePeriods) ++fleet_image_status.sync_silences;
+    if (sync_watchdog.on_period()) ++fleet_image_status.sync_silences;
     // Healthy: LD2 blinks at the node period; any fault: LD2 on.
     if (fleet_image_status.faults != 0u) stm32f446::board::set_led(true);
     else stm32f446::board::toggle_led();
@@ -60,7 +61,7 @@ template <class Node>
     stm32f446::BxCanPort& can = stm32f446::board::can();
     hal::Clock& clock = stm32f446::board::clock();
     try_start_can();
-    std::uint32_t periods_since_sync = 0;
+    core::SyncSilenceWatchdog sync_watchdog(kSyncSilencePeriods);
     hal::CanFrame frame;
     for (;;) {
         // Short deadline: the loop comes back at least every millisecond for the housekeeping tick.
@@ -69,13 +70,13 @@ template <class Node>
             ++fleet_image_status.frames_in;
             if (!frame.extended && frame.id == can::SimSync::kBaseId) {
                 ++fleet_image_status.sync_frames;
-                periods_since_sync = 0;
+                sync_watchdog.on_sync();
             }
             if (node != nullptr) node->on_frame(frame);
         } else if (!can.running()) {
             clock.sleep_until_ns(deadline);
         }
-        if (stm32f446::board::take_housekeeping_tick()) housekeeping(periods_since_sync);
+        if (stm32f446::board::take_housekeeping_tick()) housekeeping(sync_watchdog);
     }
 }
 
