@@ -645,6 +645,41 @@ def correction_lines(corrections):
     return lines
 
 
+def stream_gaps(robustness):
+    """Per formula, its aggregate rows (agent -1) in time order: (rows, usual step, gaps, doubled).
+    A gap is a step over 1.5 usual steps (rows the monitor published but the bus lost, or a
+    monitor that fell behind); a doubled tick is a time that has two rows."""
+    t = np.asarray(robustness["t_s"], dtype=float)
+    names = np.asarray(robustness["formula"])
+    aggregate = np.asarray(robustness["agent"]) == -1
+    out = {}
+    for name in dict.fromkeys(names[aggregate]):
+        ts = np.sort(t[aggregate & (names == name)])
+        steps = np.diff(ts)
+        positive = steps[steps > 1e-9]
+        usual = float(np.median(positive)) if len(positive) else None
+        gaps = [] if usual is None else [(ts[i], steps[i]) for i in np.flatnonzero(steps > 1.5 * usual)]
+        out[name] = (len(ts), usual, gaps, ts[1:][steps <= 1e-9])
+    return out
+
+
+def stream_lines(robustness):
+    lines = []
+    for name, (rows, usual, gaps, doubled) in stream_gaps(robustness).items():
+        every = f"every {usual:g} s" if usual else "no step"
+        text = f"- {name}: {rows} rows, {every}; "
+        if not len(gaps) and not len(doubled):
+            lines.append(text + "no gaps, no doubled ticks.")
+            continue
+        shown = ", ".join(f"after t = {a:g} s ({d:g} s)" for a, d in gaps[:5])
+        more = f" and {len(gaps) - 5} more" if len(gaps) > 5 else ""
+        text += f"**{len(gaps)} gap{'s' if len(gaps) != 1 else ''}**{': ' + shown + more if gaps else ''}; "
+        shown = ", ".join(f"{x:g} s" for x in doubled[:5])
+        text += f"**{len(doubled)} doubled tick{'s' if len(doubled) != 1 else ''}**{' (t = ' + shown + ')' if len(doubled) else ''}."
+        lines.append(text)
+    return lines or ["- no aggregate rows."]
+
+
 def write_summary(mission, out_dir):
     s = mission.scenario
     uavs, ugvs = len(np.unique(mission.uav["uav"])), len(np.unique(mission.ugv["ugv"]))
@@ -660,6 +695,7 @@ def write_summary(mission, out_dir):
                      "reported as the monitor gives it, not plotted.")
     lines += ["", "## UGV safety", "", *safety_lines(mission), "",
               "## Target corrections", "", *correction_lines(mission.corrections), "",
+              "## Monitor stream (robustness.csv)", "", *stream_lines(mission.robustness), "",
               "## Figures", ""]
     for file, caption in FIGURES.values():
         lines += [f"![{caption}]({file})", ""]

@@ -1,6 +1,7 @@
 #!/bin/bash
 # Makes a synthetic mission in a temporary folder, draws its figures and summary, and checks
 # them: every PNG exists, is a PNG and is larger than 10 kB; summary.md has the report table,
+# the monitor stream's gaps and doubled ticks (none; then one of each, made on purpose),
 # the target-corrections table and links every figure; robustness.csv has per-agent rows.
 # Also checks that a mission in the old form (aggregate rows only, no target_corrections.csv)
 # is still drawn, and that a missing and malformed inputs are refused with the file (and line)
@@ -78,6 +79,20 @@ done
 unequal="$(awk -F, '$2 == "phi3" && $3 >= 0 && $4 != $5' "$mission/robustness.csv" | wc -l)"
 ((unequal == 0)) && pass "phi3 per-agent rows have lower == upper" \
     || fail "$unequal phi3 per-agent rows have lower != upper"
+
+# The monitor stream: the synthetic one is complete; with rows taken out and one doubled, the
+# summary names the gap and the doubled tick.
+grep -qE "^- phi1: [0-9]+ rows, every [0-9.]+ s; no gaps, no doubled ticks\.$" "$summary" \
+    && pass "summary.md: phi1's stream has no gaps" || fail "summary.md: no clean stream line for phi1"
+gappy="$work/gappy"
+cp -r "$mission" "$gappy"
+awk -F, 'BEGIN { n = 0 } NR == 1 { print; next }
+    $2 == "phi1" && $3 == -1 { n++; if (n >= 10 && n < 13) next; if (n == 20) print }
+    { print }' "$mission/robustness.csv" >"$gappy/robustness.csv"
+"$python" "$here/mission_figures.py" "$gappy" >/dev/null
+grep -qE "^- phi1: .*\*\*1 gap\*\*: after t = .*\*\*1 doubled tick\*\* \(t = " "$gappy/summary.md" \
+    && pass "summary.md flags phi1's gap and doubled tick" \
+    || fail "summary.md does not flag the gap: $(grep '^- phi1:' "$gappy/summary.md")"
 
 old="$work/old"
 cp -r "$mission" "$old"
