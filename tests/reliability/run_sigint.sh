@@ -2,8 +2,9 @@
 # Ctrl-C at a random moment of a vcan run, N times (tools/vcan forwards it into the guest):
 #   run_sigint.sh BIN_DIR SCENARIO WORK N SEED
 # Each time every output must be complete: CSVs end with a whole line, report.csv has a row per
-# formula (verdict "unknown" when stopped), every node log holds its exit summary, every node's
-# timing file ends with a whole line, and the run stops within 30 s of the signal.
+# formula (verdict "unknown" when stopped), every node log holds its exit summary (the bus
+# recorder's its frame count), every node's timing file and bus.log end with a whole line, and
+# the run stops within 30 s of the signal.
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 bin=$1 scenario=$2 work=$3 runs=$4 seed=$5
@@ -13,7 +14,7 @@ for ((k = 1; k <= runs; k++)); do
     out=$work/run$k
     rm -rf "$out"
     mkdir -p "$out"
-    delay=$((RANDOM % 40))  # seconds into the run: ci_small's coverage or planning phase under UML
+    delay=$((RANDOM % 12))  # seconds into the run: ci_small's coverage or planning phase under UML
     # SIGINT reset to its default: a background job of a script would otherwise ignore it.
     /usr/bin/python3 -c 'import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); os.setsid(); os.execvp(sys.argv[1], sys.argv[1:])' \
         "$root/tools/vcan" -- "$root/tools/mission_on_bus" "$bin" "$scenario" "$out/mission" > "$out/log" 2>&1 &
@@ -35,13 +36,16 @@ bad = []
 def whole(p):
     b = p.read_bytes()
     return len(b) > 0 and b.endswith(b"\n")
-for name in ["uav_trace.csv", "ugv_trace.csv", "robustness.csv", "report.csv", "target_corrections.csv"]:
+for name in ["bus.log", "uav_trace.csv", "ugv_trace.csv", "robustness.csv", "report.csv", "target_corrections.csv"]:
     if not whole(out / name):
         bad.append(f"{name} empty or cut mid-line")
 rows = (out / "report.csv").read_text().splitlines()[1:] if (out / "report.csv").exists() else []
 if len(rows) < 4:
     bad.append(f"report.csv has {len(rows)} formula rows")
-logs = sorted((out / "logs").glob("*.log"))
+recorder = out / "logs" / "bus_record.log"  # the bus recorder's own log, when it recorded the bus
+if recorder.exists() and "frames recorded" not in recorder.read_text():
+    bad.append("bus_record.log has no exit summary")
+logs = sorted(p for p in (out / "logs").glob("*.log") if p != recorder)
 if len(logs) < 3:
     bad.append(f"only {len(logs)} node logs")
 for log in logs:
@@ -56,7 +60,8 @@ for t in timing:
         bad.append(f"timing/{t.name} empty or cut mid-line")
 if waited > 30:
     bad.append(f"stopped {waited} s after the signal")
-print(f"run {k}: SIGINT at {delay} s, stopped after {waited} s, exit {rc}, {len(logs)} logs, "
+print(f"run {k}: SIGINT at {delay} s, stopped after {waited} s, exit {rc}"
+      f"{' (the mission had ended)' if rc == '0' else ''}, {len(logs)} node logs, "
       f"{len(rows)} report rows: " + ("ok" if not bad else "FAIL: " + "; ".join(bad)))
 sys.exit(1 if bad else 0)
 PY
