@@ -19,6 +19,7 @@
 #include "hal/linux/socketcan_port.hpp"
 #include "replay/replay_command.hpp"
 #include "scenario/mission_spec.hpp"
+#include "trace/monitor_trace.hpp"
 
 int main(int argc, char** argv) {
     using namespace fleet;
@@ -74,13 +75,7 @@ int main(int argc, char** argv) {
     port.flush();  // the final report
     if (!loop.finish()) return 2;
     for (std::uint8_t k = 0; k < node->engine().formula_count(); ++k) {
-        const monitor::FormulaReport& r = node->engine().report(k);
-        std::printf("fleet_monitor: %-16s robustness %10.4f %s\n", names[k].c_str(),
-                    static_cast<double>(r.rho0_final ? r.rho0 : r.bounds.lo),
-                    node->counters().unknown_since || r.undefined ? "unknown"
-                    : r.verdict == monitor::Verdict::Satisfied ? "satisfied"
-                    : r.verdict == monitor::Verdict::Violated  ? "violated"
-                                                               : "open");
+        sim::print_formula_outcome("fleet_monitor", *node, k, names[k]);
     }
     std::printf("fleet_monitor: %u samples, %u stale values, %u advice frames, %u rejected frames, max tick %.1f us\n",
                 node->counters().samples, node->counters().stale_values, node->counters().advice_sent,

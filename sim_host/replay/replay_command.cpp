@@ -1,3 +1,4 @@
+#include "trace/monitor_trace.hpp"
 #include "replay/replay_command.hpp"
 
 #include <algorithm>
@@ -139,13 +140,7 @@ int replay_monitor_command(const CliArgs& args) {
     if (const nodes::MonitorNode* node = replay.node()) {
         for (std::uint8_t k = 0; k < node->engine().formula_count(); ++k) {
             if (!keep.empty() && std::find(keep.begin(), keep.end(), names[k]) == keep.end()) continue;
-            const monitor::FormulaReport& r = node->engine().report(k);
-            std::printf("fleet_monitor: %-16s robustness %10.4f %s\n", names[k].c_str(),
-                        static_cast<double>(r.rho0_final ? r.rho0 : r.bounds.lo),
-                        node->counters().unknown_since || r.undefined ? "unknown"
-                        : r.verdict == monitor::Verdict::Satisfied ? "satisfied"
-                        : r.verdict == monitor::Verdict::Violated  ? "violated"
-                                                                   : "open");
+            print_formula_outcome("fleet_monitor", *node, k, names[k]);
         }
         std::printf("fleet_monitor: replayed %llu frames (%llu lines, last SYNC tick %u) into the monitor, "
                     "%llu recorded monitor frames skipped, %u samples, %u rejected frames\n",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace fleet::sim {
 
@@ -96,6 +97,16 @@ void MonitorTrace::report_interrupted() {
         const double rho = robustness_in_.has(f) ? unbounded_m(robustness_in_.latest(f).rob_lower_m) : -INFINITY;
         traces_->report(names_[k].c_str(), rho, "unknown", -1, NAN);
     }
+}
+
+void print_formula_outcome(const char* app, const nodes::MonitorNode& node, std::uint8_t k, const std::string& name) {
+    const monitor::FormulaReport& r = node.engine().report(k);
+    std::printf("%s: %-16s robustness %10.4f %s\n", app, name.c_str(),
+                static_cast<double>(r.rho0_final ? r.rho0 : r.bounds.lo),
+                node.counters().unknown_since || r.undefined ? "unknown"
+                : r.verdict == monitor::Verdict::Satisfied ? "satisfied"
+                : r.verdict == monitor::Verdict::Violated  ? "violated"
+                                                           : "open");
 }
 
 }  // namespace fleet::sim

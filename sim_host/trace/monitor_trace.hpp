@@ -10,6 +10,7 @@
 #include "core/inbox.hpp"
 #include "fleet_can/codecs.hpp"
 #include "hal/can_frame.hpp"
+#include "nodes/monitor_node.hpp"
 #include "trace/trace_writer.hpp"
 
 namespace fleet::sim {
@@ -51,6 +52,10 @@ private:
     core::Inbox<can::MonAdvice> advice_in_;
     core::Inbox<can::MonVerdict> verdict_in_;
 };
+
+/// One line per formula on stdout, "<app>: <name> robustness <rho> <verdict>": what a monitor
+/// process (live or --replay) prints at its end.
+void print_formula_outcome(const char* app, const nodes::MonitorNode& node, std::uint8_t k, const std::string& name);
 
 /// A MON_* field's ends mean "unbounded" (±500 m).
 double unbounded_m(double v);
