@@ -470,16 +470,19 @@ Interval Engine::bound_until(const Stream& s, std::uint32_t inst) const {
     const UntilSummary p = w.empty() ? UntilSummary{} : w.query();  // seen part of [t + a, t + b]
     float g_seen = g.empty() ? kPosInf : g.front();                 // rho1 on [t, t + a) seen
     if (!w.empty()) g_seen = min_f(g_seen, w.oldest_rho1());        // rho1(t + a)
+    // rho1's bound at q is asked for once: with a == b both parts need it, and asking twice made
+    // a chain of Untils cost 2^depth calls (tests/fuzz/crashes/spec-until-chain-exponential-bounds).
+    const bool q_at_a = t + n.a_ticks == q;
+    const bool q_at_b = q >= t + n.a_ticks && q == t + n.b_ticks;
+    const Interval r1 = q_at_a || q_at_b ? value_or_bound(s.child[0], inst, q) : Interval{kNegInf, kPosInf};
     Interval gi{g_seen, g_seen};
-    if (t + n.a_ticks == q) {
-        const Interval r1 = value_or_bound(s.child[0], inst, q);
+    if (q_at_a) {
         gi = Interval{min_f(g_seen, r1.lo), min_f(g_seen, r1.hi)};
     } else if (t + n.a_ticks > q) {
         gi = Interval{kNegInf, g_seen};
     }
     Interval ri{p.r, max_f(p.r, p.m)};  // R = max(R_P, min(M_P, R_Q)), R_Q unknown
-    if (q >= t + n.a_ticks && q == t + n.b_ticks) {
-        const Interval r1 = value_or_bound(s.child[0], inst, q);
+    if (q_at_b) {
         const Interval r2 = value_or_bound(s.child[1], inst, q);
         ri = Interval{max_f(p.r, min_f(p.m, min_f(r1.lo, r2.lo))), max_f(p.r, min_f(p.m, min_f(r1.hi, r2.hi)))};
     }

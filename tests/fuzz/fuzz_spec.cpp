@@ -65,26 +65,6 @@ void check_reports(const Engine& e) {
     }
 }
 
-// Upper estimate of the value_or_bound() calls one report makes below node n: an Until asks
-// its left child twice (saturating).
-std::uint64_t bound_cost(std::uint16_t n) {
-    const Node& node = g_spec.nodes[n];
-    if (!node.temporal_below) return 1;
-    const auto c = [&node](int k) { return bound_cost(node.child[k]); };
-    std::uint64_t cost = 1;
-    switch (node.kind) {
-        case NodeKind::Until: cost = 2 * c(0) + c(1) + 1; break;
-        case NodeKind::And:
-        case NodeKind::Or: cost = c(0) + c(1) + 1; break;
-        case NodeKind::Not:
-        case NodeKind::Eventually:
-        case NodeKind::Always: cost = c(0) + 1; break;
-        case NodeKind::Count: cost = kMaxSlots * c(0) + 1; break;
-        default: break;
-    }
-    return cost < (1ull << 40) ? cost : (1ull << 40);
-}
-
 void run(EvalMode mode, const std::uint8_t* data, std::size_t size) {
     fuzz::Bytes in(data, size);
     const std::uint8_t mask = in.u8();
@@ -137,12 +117,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         err.format("fuzz", msg, sizeof msg);
         return 0;
     }
-#ifndef FUZZ_STRICT
-    // Known (crashes/README.md): bounds take time exponential in chained Untils; skip those.
-    for (std::uint8_t f = 0; f < g_spec.formula_count; ++f) {
-        if (bound_cost(g_spec.formulas[f].root) > (1u << 14)) return 0;
-    }
-#endif
     const std::uint8_t* rest = nul ? data + text_len + 1 : data + size;
     const std::size_t rest_len = static_cast<std::size_t>(data + size - rest);
     run(EvalMode::Anchored, rest, rest_len);

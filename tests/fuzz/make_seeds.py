@@ -63,6 +63,11 @@ def spec_seeds(out):
             b"    min a in uav within [0, r_s] of s: dist(s, a) <= 3 * s.sigma\n")
     write(out, "fuzz_spec", "member_nan_huge_sigma",  # sigma 3e38 (pick 8), no UAV within r_s
           phi1 + b"\0" + bytes([0, 0, 3]) + bytes(20) + bytes([12, 12, 8, 0, 0, 0, 2, 0]) + bytes(12))
+    write(out, "fuzz_spec", "until_chain_bounds",  # 26 chained Untils: bounds were 2^26 calls a step
+          b"formula u = " + b" U[0, 0] ".join([b"true"] * 26) + b"\n\0\0\3\0")
+    write(out, "fuzz_spec", "until_nested_not_bounds",  # the campaign's shape: a = 0/2, Untils with not
+          b"const a = 0/2\nformula u = (exists x in any: x.x >= 9)"
+          + b" U[0, a] not (forall x in any: x.x >= 9)" * 33 + b"\n\0\0\3\0")
     write(out, "fuzz_spec", "operators",
           b"const a = 0.2\nformula u = (exists x in any: x.x >= 1) U[0, a] not (forall y in ugv within [0, inf] "
           b"of (1, 2) except x: |y.tx - y.x| <= 3)\nformula c = atleast(2) s in signal | obstacle: "
