@@ -15,7 +15,9 @@ add_library(fleet_sim_core STATIC
     trace/trace_writer.cpp
     trace/monitor_trace.cpp
     lockstep/sim_core.cpp
-    inproc/inproc_mission.cpp)
+    inproc/inproc_mission.cpp
+    faults/fault_spec.cpp
+    faults/fault_injecting_port.cpp)
 target_include_directories(fleet_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fleet_sim_core PUBLIC fleet_firmware fleet_candump fleet_hal_loopback fleet_hal_linux
     nlohmann_json::nlohmann_json)

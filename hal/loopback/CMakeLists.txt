@@ -5,7 +5,8 @@
 add_library(fleet_hal_loopback STATIC
     src/sim_clock.cpp
     src/loopback_bus.cpp
-    src/loopback_port.cpp)
+    src/loopback_port.cpp
+    src/fault_model.cpp)
 target_include_directories(fleet_hal_loopback PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fleet_hal_loopback PUBLIC fleet_hal)
 target_compile_options(fleet_hal_loopback PRIVATE

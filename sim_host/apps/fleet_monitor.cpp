@@ -1,5 +1,5 @@
 // fleet_monitor --scenario FILE [--spec specs/phi.sastl] [--iface vcan0] [--ready-file PATH]
-//               [--timing FILE] [--realtime] [--key-file FILE]
+//               [--timing FILE] [--realtime] [--key-file FILE] [--faults SPEC]
 // fleet_monitor --replay BUS_LOG --scenario FILE --out DIR [--spec FILE] [--formulas a,b] [--strict]
 // The SaSTL monitor node as its own process on a SocketCAN bus (hears every frame);
 // exits after its final report. --timing and --realtime as for fleet_node. With --replay, the
@@ -11,6 +11,7 @@
 
 #include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
+#include "apps/fault_option.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime_loop.hpp"
 #include "apps/secoc_option.hpp"
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
     }
     sim::SecOcOption secoc;
     if (!sim::read_secoc_option(args, "fleet_monitor", secoc)) return 2;
+    sim::FaultOption faults;
+    if (!sim::read_fault_option(args, "fleet_monitor", "monitor", 0, faults)) return 2;
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
     // The node's own step counters (exit line, status frames) on the clock its steps are
@@ -50,8 +53,10 @@ int main(int argc, char** argv) {
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
     fleet::sim::batch_as_node(port, secoc.on);
+    std::unique_ptr<sim::FaultInjectingPort> fault_port;
+    hal::CanPort& wire = sim::fault_port_for(port, clock, faults, fault_port);  // what the monitor receives
     std::unique_ptr<secoc::SecOcPort> secoc_port;
-    hal::CanPort& bus = sim::secoc_port_for(port, secoc, secoc_port);
+    hal::CanPort& bus = sim::secoc_port_for(wire, secoc, secoc_port);
     std::vector<monitor::Cell> cells(nodes::MonitorNode::kHostCells);
     auto node = std::make_unique<nodes::MonitorNode>(sim::monitor_config(s), *spec, bus, step_clock, cells.data(),
                                                      nodes::MonitorNode::kHostCells);
@@ -80,6 +85,13 @@ int main(int argc, char** argv) {
     std::printf("fleet_monitor: %u samples, %u stale values, %u advice frames, %u rejected frames, max tick %.1f us\n",
                 node->counters().samples, node->counters().stale_values, node->counters().advice_sent,
                 node->rejects().total(), static_cast<double>(node->step_stats().max_ns()) / 1e3);
+    if (node->counters().unknown_since != 0) {  // why every verdict reads unknown
+        std::printf("fleet_monitor: verdicts unknown from sample %u (t = %.1f s): an input was older than its hold "
+                    "(firmware/nodes/monitor_node.hpp)\n",
+                    node->counters().unknown_since,
+                    node->counters().unknown_since * static_cast<double>(s.tick_period_ms) / 1000.0);
+    }
     sim::print_secoc_counters("fleet_monitor", secoc_port.get());
+    sim::print_fault_counters("fleet_monitor", fault_port.get(), node->rejects());
     return fleet::sim::stop_requested() ? 130 : 0;
 }

@@ -1,5 +1,5 @@
 // fleet_node --scenario FILE --role uav|ugv --index I [--iface vcan0] [--ready-file PATH]
-//            [--timing FILE] [--realtime] [--key-file FILE]
+//            [--timing FILE] [--realtime] [--key-file FILE] [--faults SPEC]
 // One vehicle's firmware node as its own process on a SocketCAN bus: frames in, step on
 // SYNC, frames out; exits after the SYNC that ends the mission. PATH is created once
 // the node listens, so a launcher can start the time master only then. --timing writes
@@ -12,6 +12,7 @@
 
 #include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
+#include "apps/fault_option.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime_loop.hpp"
 #include "apps/node_params.hpp"
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
     }
     sim::SecOcOption secoc;
     if (!sim::read_secoc_option(args, "fleet_node", secoc)) return 2;
+    sim::FaultOption faults;
+    if (!sim::read_fault_option(args, "fleet_node", role, index, faults)) return 2;
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
     // The node's own step counters (exit line, status frames) on the clock its steps are
@@ -50,8 +53,10 @@ int main(int argc, char** argv) {
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(4u << 20);
     fleet::sim::batch_as_node(port, secoc.on);
+    std::unique_ptr<sim::FaultInjectingPort> fault_port;
+    hal::CanPort& wire = sim::fault_port_for(port, clock, faults, fault_port);  // what this node receives
     std::unique_ptr<secoc::SecOcPort> secoc_port;
-    hal::CanPort& bus = sim::secoc_port_for(port, secoc, secoc_port);  // filters and frames go through it
+    hal::CanPort& bus = sim::secoc_port_for(wire, secoc, secoc_port);  // filters and frames go through it
     const auto i = static_cast<std::uint8_t>(index);
     std::unique_ptr<nodes::UavNode<100>> uav;
     std::unique_ptr<nodes::UgvNode> ugv;
@@ -95,5 +100,7 @@ int main(int argc, char** argv) {
                 role.c_str(), index, stats.count(), static_cast<double>(stats.mean_ns()) / 1e3,
                 static_cast<double>(stats.max_ns()) / 1e3, stats.overruns(), rejects);
     sim::print_secoc_counters(role == "uav" ? "fleet_node uav" : "fleet_node ugv", secoc_port.get());
+    sim::print_fault_counters(role == "uav" ? "fleet_node uav" : "fleet_node ugv", fault_port.get(),
+                              uav ? uav->rejects() : ugv->rejects());
     return fleet::sim::stop_requested() ? 130 : 0;
 }

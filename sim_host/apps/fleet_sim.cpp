@@ -1,5 +1,6 @@
 // fleet_sim --scenario FILE --out DIR [--iface vcan0] [--spec FILE | --no-monitor] [--realtime]
 //           [--key-file FILE]   (SecOC on: apps/secoc_option.hpp)
+//           [--faults SPEC]     (faults injected into what it receives: apps/fault_option.hpp)
 // fleet_sim --check --scenario FILE [--spec FILE]: exit 0 if the mission can run, 2 with the reason
 // The simulator as its own process on a SocketCAN bus: time master with the node
 // processes (fleet_node), traces into DIR (the bus log is candump's). Lockstep (default):
@@ -14,6 +15,7 @@
 
 #include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
+#include "apps/fault_option.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime.hpp"
 #include "hal/linux/posix_clock.hpp"
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
     }
     SecOcOption secoc;
     if (!read_secoc_option(args, "fleet_sim", secoc)) return 2;
+    FaultOption faults;
+    if (!read_fault_option(args, "fleet_sim", "sim", 0, faults)) return 2;
     if (check_only) return 0;
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
@@ -60,8 +64,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_sim: %s\n", error.c_str());
         return 2;
     }
+    std::unique_ptr<FaultInjectingPort> fault_port;
+    hal::CanPort& wire = fault_port_for(port, clock, faults, fault_port);  // what the time master receives
     std::unique_ptr<fleet::secoc::SecOcPort> secoc_port;
-    hal::CanPort& bus = secoc_port_for(port, secoc, secoc_port);
+    hal::CanPort& bus = secoc_port_for(wire, secoc, secoc_port);
     SimCore core(s, bus, &traces, nullptr);
     if (!args.has("--no-monitor")) {  // the monitor's formulas name the robustness rows
         auto spec = std::make_unique<fleet::monitor::CompiledSpec>();
@@ -80,6 +86,7 @@ int main(int argc, char** argv) {
     const hal::TimeNs start = clock.now_ns();
     hal::CanFrame f;
     int ticks_run = 0;
+    std::size_t events_told = 0;
     for (int tick = 0; tick < ticks && !fleet::sim::stop_requested(); ++tick, ++ticks_run) {
         core.send_inputs(tick);  // one socket: vcan delivers them before the SYNC below
         core.send_sync(tick);
@@ -93,6 +100,11 @@ int main(int argc, char** argv) {
             if (st == hal::CanStatus::Ok) core.on_frame(f, 0);  // no bus log here (candump's): no clock read
         }
         core.finish_tick(tick);
+        for (; events_told < core.node_events().size(); ++events_told) {  // losses and rejoins, as they happen
+            const NodeEvent& e = core.node_events()[events_told];
+            std::fprintf(stderr, "fleet_sim: tick %d: %s %d %s (%d ticks without an answer)\n", e.tick, e.role, e.index,
+                         e.lost ? "declared lost" : "answers again", e.silent_ticks);
+        }
         if (tick % 100 == 0 || tick + 1 == ticks) {
             std::fprintf(stderr, "fleet_sim: t = %5.1f s (%s), %llu frames missing, %u nodes lost\n", core.time_s(tick),
                          core.phase(tick) == 0 ? "coverage" : (core.phase(tick) == 1 ? "planning" : "ended"),
@@ -119,6 +131,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(c.missing_frames), static_cast<unsigned long long>(c.late_frames),
                 c.nodes_lost_total, core.rejects().total());
     print_secoc_counters("fleet_sim", secoc_port.get());
+    print_fault_counters("fleet_sim", fault_port.get(), core.rejects());
     if (fleet::sim::stop_requested()) return 130;
     // A degraded run (a node declared lost) is not a clean one: exit 4, the outputs are complete.
     return c.nodes_lost_total > 0 ? 4 : 0;

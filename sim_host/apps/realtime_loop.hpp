@@ -93,6 +93,8 @@ public:
 
     /// Writes the timing records; reports late releases.
     bool finish() const {
+        // Where this process joined the mission (a restarted node joins late; its steps count from here).
+        if (released_) std::fprintf(stderr, "%s %ld: first SYNC at tick %ld\n", role_, index_, first_tick_);
         if (realtime_) std::fprintf(stderr, "%s %ld: %u late releases (SYNC after the own timer)\n", role_, index_, late_releases_);
         return timing_.write();
     }

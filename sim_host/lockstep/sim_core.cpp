@@ -198,16 +198,20 @@ bool SimCore::outputs_complete(int tick) const {
 void SimCore::finish_tick(int tick) {
     const double t = time_s(tick);
     const bool expect = phase(tick) != 2;
-    const auto settle = [&](std::vector<int>& answered, std::vector<int>& missed, std::size_t i) {
+    const auto settle = [&](std::vector<int>& answered, std::vector<int>& missed, std::size_t i, const char* role) {
         const bool ok = answered[i] == tick;
         if (ok) {
-            if (missed[i] >= kDeadAfterMisses) counters_.last_rejoin_tick = tick;
+            if (missed[i] >= kDeadAfterMisses) {
+                counters_.last_rejoin_tick = tick;
+                node_events_.push_back({tick, role, static_cast<int>(i), false, missed[i]});
+            }
             missed[i] = 0;
         } else if (expect) {
             ++counters_.missing_frames;
             if (++missed[i] == kDeadAfterMisses) {
                 ++counters_.nodes_lost_total;
                 counters_.last_loss_tick = tick;
+                node_events_.push_back({tick, role, static_cast<int>(i), true, missed[i]});
             }
         }
         return ok;
@@ -215,17 +219,21 @@ void SimCore::finish_tick(int tick) {
     counters_.dead_nodes = 0;
     if (monitor_present_) {
         if (monitor_answered_ == tick) {
+            if (monitor_missed_ >= kDeadAfterMisses) node_events_.push_back({tick, "monitor", 0, false, monitor_missed_});
             monitor_missed_ = 0;
         } else {
             ++counters_.missing_frames;
-            if (++monitor_missed_ == kDeadAfterMisses) ++counters_.nodes_lost_total;
+            if (++monitor_missed_ == kDeadAfterMisses) {
+                ++counters_.nodes_lost_total;
+                node_events_.push_back({tick, "monitor", 0, true, monitor_missed_});
+            }
         }
         counters_.dead_nodes += monitor_lost() ? 1u : 0u;
     }
     for (int i = 0; i < scenario_.uavs; ++i) {
         const auto k = static_cast<std::size_t>(i);
         const auto id = static_cast<std::uint8_t>(i);
-        if (settle(uav_answered_, uav_missed_, k)) {
+        if (settle(uav_answered_, uav_missed_, k, "uav")) {
             world_.command_uav(i, uav_setpoint_in_.latest(id).vel_x_mps, uav_setpoint_in_.latest(id).vel_y_mps);
         } else {
             world_.command_uav(i, 0.0, 0.0);  // no command this tick: stop
@@ -242,7 +250,7 @@ void SimCore::finish_tick(int tick) {
     for (int i = 0; i < scenario_.ugvs; ++i) {
         const auto k = static_cast<std::size_t>(i);
         const auto id = static_cast<std::uint8_t>(i);
-        if (settle(ugv_answered_, ugv_missed_, k)) {
+        if (settle(ugv_answered_, ugv_missed_, k, "ugv")) {
             world_.command_ugv(i, ugv_setpoint_in_.latest(id).vel_x_mps, ugv_setpoint_in_.latest(id).vel_y_mps);
         } else {
             world_.command_ugv(i, 0.0, 0.0);

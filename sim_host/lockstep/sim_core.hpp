@@ -41,6 +41,15 @@ struct SimCounters {
     std::uint32_t target_corrections = 0;  ///< MON_Target frames heard
 };
 
+/// A node declared lost (kDeadAfterMisses ticks without an answer) or answering again.
+struct NodeEvent {
+    int tick = 0;
+    const char* role = "";  ///< "uav", "ugv" or "monitor"
+    int index = 0;
+    bool lost = false;      ///< true: declared lost; false: answered again
+    int silent_ticks = 0;   ///< ticks without an answer before this one
+};
+
 class SimCore {
 public:
     static constexpr int kDeadAfterMisses = 3;  // a killed node is detected within 3 periods
@@ -82,6 +91,8 @@ public:
     /// Ground-truth phi3 over the planning ticks sent so far (+inf before t_c).
     double true_min_clearance_m() const { return world_.min_true_clearance_m(); }
     const SimCounters& counters() const { return counters_; }
+    /// Every loss and rejoin so far, in tick order.
+    const std::vector<NodeEvent>& node_events() const { return node_events_; }
     const core::RejectCounters& rejects() const { return rejects_; }
     bool uav_lost(int i) const { return uav_missed_[static_cast<std::size_t>(i)] >= kDeadAfterMisses; }
     bool ugv_lost(int i) const { return ugv_missed_[static_cast<std::size_t>(i)] >= kDeadAfterMisses; }
@@ -124,6 +135,7 @@ private:
     int monitor_missed_ = 0;
     int current_tick_ = 0;
     SimCounters counters_;
+    std::vector<NodeEvent> node_events_;
 };
 
 }  // namespace fleet::sim

@@ -23,3 +23,13 @@ target_compile_definitions(test_lossy_bus PRIVATE
     FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
     FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
 fleet_add_cpputest(test_sync_silence LABEL reliability SOURCES test_sync_silence.cpp LIBS fleet_firmware)
+fleet_add_cpputest(test_fault_port LABEL reliability SOURCES test_fault_port.cpp LIBS fleet_sim_core)
+
+# Faults over vcan: every process injects seeded loss, corruption, duplication, delay and
+# reordering into what it receives; UAV 1 killed and restarted by its supervisor.
+if(FLEET_VCAN_TESTS)
+    add_test(NAME reliability_vcan_faults
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan_faults.sh $<TARGET_FILE_DIR:fleet_sim>
+            ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/vcan_faults)
+    set_tests_properties(reliability_vcan_faults PROPERTIES LABELS "reliability;vcan;release" TIMEOUT 900)
+endif()

@@ -10,7 +10,7 @@ LoopbackBus::LoopbackBus(const hal::Clock& clock, const LoopbackBusConfig& confi
       ports_(config.max_ports, nullptr),
       port_pending_(config.max_ports, 0),
       pending_(config.pending_capacity),
-      rng_state_(config.faults.seed) {}
+      faults_(config.faults) {}
 
 LoopbackBus::~LoopbackBus() {
     for (LoopbackPort* port : ports_) {
@@ -123,17 +123,8 @@ void LoopbackBus::process_until(TimeNs t_ns) {
     }
 }
 
-double LoopbackBus::uniform() {
-    std::uint64_t z = (rng_state_ += 0x9E3779B97F4A7C15ull);  // splitmix64
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
-}
-
 void LoopbackBus::deliver(const Pending& p, TimeNs delivered_ns) {
-    const LoopbackFaults& fx = config_.faults;
-    const bool faulty = fx.loss > 0.0 || fx.corrupt > 0.0 || fx.duplicate > 0.0;
+    const bool faulty = faults_.active();
     for (std::size_t i = 0; i < ports_.size(); ++i) {
         LoopbackPort* port = ports_[i];
         if (port == nullptr) continue;
@@ -142,18 +133,16 @@ void LoopbackBus::deliver(const Pending& p, TimeNs delivered_ns) {
             port->deliver(p.frame, delivered_ns);
             continue;
         }
-        if (uniform() < fx.loss) {
+        const FaultDecision d = faults_.draw(p.frame);
+        if (d.lost) {
             ++stats_.faults_lost;
             continue;
         }
         CanFrame f = p.frame;
-        if (f.dlc > 0 && uniform() < fx.corrupt) {
-            const auto bit = static_cast<unsigned>(uniform() * 8.0 * f.dlc);
-            f.data[bit / 8u] = static_cast<std::uint8_t>(f.data[bit / 8u] ^ (1u << (bit % 8u)));
-            ++stats_.faults_corrupted;
-        }
+        FaultModel::apply(d, f);
+        if (d.corrupt_bit >= 0) ++stats_.faults_corrupted;
         port->deliver(f, delivered_ns);
-        if (uniform() < fx.duplicate) {
+        if (d.duplicate) {
             ++stats_.faults_duplicated;
             port->deliver(f, delivered_ns);
         }

@@ -10,6 +10,7 @@
 #include "hal/can_frame.hpp"
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
+#include "hal/loopback/fault_model.hpp"
 #include "hal/time.hpp"
 
 namespace hal::loopback {
@@ -17,14 +18,10 @@ namespace hal::loopback {
 class LoopbackPort;
 
 /// Seeded fault injection on delivery, per receiving port (a frame a port's filters take):
-/// lost, one bit flipped in the payload (the E2E CRC must catch it), or delivered twice.
-/// Rates in [0, 1]; all 0 = a perfect bus (no random draws, runs unchanged).
-struct LoopbackFaults {
-    double loss = 0.0;
-    double corrupt = 0.0;
-    double duplicate = 0.0;
-    std::uint64_t seed = 1;
-};
+/// lost, one bit flipped in the payload (the E2E CRC must catch it), or delivered twice
+/// (fault_model.hpp). Delay and reordering are drawn by the receive side's
+/// FaultInjectingPort (sim_host/faults); this bus delivers in arbitration order.
+using LoopbackFaults = FaultRates;
 
 /// Sizes and timing of a LoopbackBus; fixed for the bus's lifetime.
 struct LoopbackBusConfig {
@@ -100,7 +97,6 @@ private:
     void process_until(TimeNs t_ns);
     void deliver(const Pending& p, TimeNs delivered_ns);
     void remove_pending(std::size_t index);
-    double uniform();  ///< [0, 1) from the faults' seeded splitmix64 stream
 
     const hal::Clock& clock_;
     LoopbackBusConfig config_;
@@ -110,7 +106,7 @@ private:
     std::size_t pending_count_ = 0;
     TimeNs bus_free_ns_ = 0;                 ///< end of the last transmission
     std::uint64_t next_seq_ = 0;
-    std::uint64_t rng_state_ = 0;
+    FaultModel faults_;                      ///< loss, corruption, duplication per delivery
     Stats stats_;
 };
 
