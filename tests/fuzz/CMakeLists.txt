@@ -50,7 +50,8 @@ target_compile_options(fuzz_firmware PRIVATE -fno-exceptions -fno-math-errno)
 add_library(fuzz_loopback STATIC
     ${FLEET_ROOT}/hal/loopback/src/sim_clock.cpp
     ${FLEET_ROOT}/hal/loopback/src/loopback_bus.cpp
-    ${FLEET_ROOT}/hal/loopback/src/loopback_port.cpp)
+    ${FLEET_ROOT}/hal/loopback/src/loopback_port.cpp
+    ${FLEET_ROOT}/hal/loopback/src/fault_model.cpp)
 target_link_libraries(fuzz_loopback PUBLIC fuzz_headers)
 target_compile_options(fuzz_loopback PRIVATE -fno-exceptions)
 
