@@ -213,6 +213,14 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
     for (const auto& n : ugvs_) add_rejects(n->rejects());
     if (monitor_) add_rejects(monitor_->rejects());
     add_rejects(core_->rejects());
+    const auto receiver = [&result](std::string name, const hal::loopback::LoopbackPort& port,
+                                    const core::RejectCounters& r) {
+        result.receivers.push_back({std::move(name), port.faults_received(), r.count(core::CodecStatus::BadCrc)});
+    };
+    for (std::size_t i = 0; i < uavs_.size(); ++i) receiver("uav " + std::to_string(i), *uav_ports_[i], uavs_[i]->rejects());
+    for (std::size_t i = 0; i < ugvs_.size(); ++i) receiver("ugv " + std::to_string(i), *ugv_ports_[i], ugvs_[i]->rejects());
+    if (monitor_) receiver("monitor", *monitor_port_, monitor_->rejects());
+    receiver("sim", *sim_port_, core_->rejects());
     for (const auto& p : secoc_ports_) {
         const secoc::SecOcCounters& c = p->secoc_counters();
         result.secoc.tx_protected += c.tx_protected;

@@ -61,11 +61,20 @@ struct FormulaOutcome {
 /// A planner slack above this counts as "active": the QP relaxed its CBF row (eq. 22).
 constexpr double kSlackActive = 1e-6;
 
+/// One receiver's faults against what it noticed: each corrupted delivery must be one bad-CRC
+/// reject (a single flipped bit always fails CRC-8) when the receiver decodes all it accepts.
+struct ReceiverFaults {
+    std::string receiver;                   ///< "uav 0", "ugv 3", "monitor", "sim"
+    hal::loopback::FaultCounts injected;    ///< into its port's deliveries (corrupted: copies count)
+    std::uint32_t rejected_bad_crc = 0;
+};
+
 struct MissionResult {
     SimCounters sim;
     hal::loopback::LoopbackBus::Stats bus;  ///< incl. the faults injected
     std::uint64_t rejected_bad_crc = 0;     ///< frames every node and the simulator refused as corrupted
     std::uint64_t rejected_sequence = 0;    ///< ... as repeated or skipped alive counters (loss, duplicates)
+    std::vector<ReceiverFaults> receivers;  ///< per port: the UAVs, the UGVs, the monitor, the simulator
     /// SecOC, summed over every port (zero when off): what was authenticated and what dropped.
     secoc::SecOcCounters secoc;
     double wall_s = 0;

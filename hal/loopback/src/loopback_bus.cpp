@@ -134,16 +134,23 @@ void LoopbackBus::deliver(const Pending& p, TimeNs delivered_ns) {
             continue;
         }
         const FaultDecision d = faults_.draw(p.frame);
+        FaultCounts& in = port->faults_in_;
+        ++in.draws;
         if (d.lost) {
             ++stats_.faults_lost;
+            ++in.lost;
             continue;
         }
         CanFrame f = p.frame;
         FaultModel::apply(d, f);
-        if (d.corrupt_bit >= 0) ++stats_.faults_corrupted;
+        if (d.corrupt_bit >= 0) {
+            ++stats_.faults_corrupted;
+            in.corrupted += d.duplicate ? 2u : 1u;  // deliveries with a flipped bit
+        }
         port->deliver(f, delivered_ns);
         if (d.duplicate) {
             ++stats_.faults_duplicated;
+            ++in.duplicated;
             port->deliver(f, delivered_ns);
         }
     }

@@ -12,6 +12,7 @@
 #include "hal/can_frame.hpp"
 #include "hal/can_port.hpp"
 #include "hal/time.hpp"
+#include "hal/loopback/fault_model.hpp"
 
 namespace hal::loopback {
 
@@ -56,6 +57,9 @@ public:
     TimeNs last_rx_delivery_ns() const { return last_rx_delivery_ns_; }
     /// Frames waiting in the RX FIFO, as of the last bus processing. O(1).
     std::size_t rx_queued() const { return rx_count_; }
+    /// Faults the bus injected into this port's deliveries (LoopbackBusConfig::faults): what a
+    /// node behind it must account for (each corrupted delivery one bad-CRC reject).
+    const FaultCounts& faults_received() const { return faults_in_; }
 
 private:
     friend class LoopbackBus;
@@ -82,6 +86,7 @@ private:
     bool receive_own_ = false;
     TimeNs last_rx_delivery_ns_ = 0;
     CanErrorCounters counters_;
+    FaultCounts faults_in_;
 };
 
 }  // namespace hal::loopback
