@@ -111,12 +111,12 @@ int main(int argc, char** argv) {
                          static_cast<unsigned long long>(core.counters().missing_frames), core.counters().dead_nodes);
         }
     }
-    // The monitor's final report answers the last SYNC; the end is repeated while a verdict is missing.
+    // The monitor's final report answers the last SYNC. Over a bus the end is repeated
+    // kEndRepeats times whether or not the report is in: a node process exits on the first end
+    // it hears, and one that lost it would otherwise wait for a SYNC that never comes.
     for (int r = 0; r <= SimCore::kEndRepeats && !fleet::sim::stop_requested(); ++r) {
-        if (r > 0) {
-            if (core.end_reported()) break;
-            core.send_sync(ticks - 1 + r);
-        }
+        if (r > 0) core.send_sync(ticks - 1 + r);
+        if (r > 0 && core.end_reported()) continue;
         const hal::TimeNs end = clock.now_ns() + 1000 * hal::kNsPerMs;
         while (!fleet::sim::stop_requested() && !(r > 0 && core.end_reported()) &&
                bus.receive_until(f, end) == hal::CanStatus::Ok) {

@@ -70,10 +70,13 @@ public:
     template <class OnFrame>
     void step(const hal::CanFrame& f, OnFrame&& on_frame) {
         const long tick = StepTimingLog::sync_tick(f);
-        if (tick < 0) {
+        // Not a SYNC, or one whose tick does not advance (a copy, a replay: the node's SyncGate
+        // refuses it and no step runs): no record.
+        if (tick < 0 || (released_ && tick <= last_tick_)) {
             on_frame();
             return;
         }
+        last_tick_ = tick;
         // Wall clock read outside the CPU clock: the wall interval encloses the CPU interval.
         const hal::TimeNs start = clock_.now_ns();
         const hal::TimeNs cpu_start = cpu_clock_.now_ns();
@@ -88,7 +91,8 @@ public:
         const hal::TimeNs cpu_end = cpu_clock_.now_ns();
         const hal::TimeNs end = clock_.now_ns();
         next_release_ns_ = first_release_ns_ + static_cast<hal::TimeNs>(k + 1) * period_ns_;
-        timing_.record(k, start, end, realtime_ && k >= 0 ? next_release_ns_ : start + period_ns_, cpu_start, cpu_end);
+        // Rows count the steps taken; a SYNC the node never heard (lost) has none.
+        timing_.record(steps_++, start, end, realtime_ && k >= 0 ? next_release_ns_ : start + period_ns_, cpu_start, cpu_end);
     }
 
     /// Writes the timing records; reports late releases.
@@ -112,6 +116,8 @@ private:
     bool released_ = false;
     hal::TimeNs first_release_ns_ = 0;
     long first_tick_ = 0;
+    long last_tick_ = 0;
+    long steps_ = 0;
     hal::TimeNs next_release_ns_ = 0;
     unsigned late_releases_ = 0;
 };

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
-# Faults on the vcan bus (inside User-Mode Linux where the kernel lacks vcan): every process
-# injects seeded loss, corruption, duplication, delay and reordering into what it receives
-# (tools/mission_on_bus --faults), UAV node 1 is SIGKILLed 3 s in and restarted by its
-# supervisor (--restart).
+# Faults on the vcan bus (inside User-Mode Linux where the kernel lacks vcan), two missions:
 #   run_vcan_faults.sh BIN_DIR SCENARIO WORK
 # SCENARIO is shortened (t_c 20 s, t_f 40 s) with a 250 ms lockstep timeout: each lost setpoint
-# or SYNC costs the time master one timeout. Checked: the mission completes with a report row per
-# formula; every vehicle node rejected exactly the corrupted frames it was served for a bad CRC;
-# the killed UAV was declared lost 3 ticks after its last answer, its restart answered in the
-# tick it first heard, and no node is lost at the end; every node exited cleanly.
+# or SYNC costs the time master one timeout.
+# A. Every process injects seeded loss, corruption, duplication, delay and reordering into what
+#    it receives (tools/mission_on_bus --faults); UGV 1 is SIGKILLed 3 s in and restarted by its
+#    supervisor (--restart); UGV 2 hangs (SIGSTOP) 6 s in and continues 2 s later. Checked: every
+#    verdict known and the report has a row per formula; every vehicle node rejected for a bad CRC
+#    exactly the corrupted frames it was served; UGV 1 and UGV 2 declared lost 3 ticks after their
+#    last answer, UGV 1's restart answered in the tick it first heard, both back, no node lost at
+#    the end; every node exited cleanly; the step records read without input problems.
+# B. No faults, but 5 s of random frames flooding the bus: the traces and the report equal the
+#    in-process run's byte for byte.
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 bin=$1 scenario=$2 work=$3
@@ -22,16 +25,23 @@ s["description"] = "ci_small, shortened, for faults over vcan (tests/reliability
 json.dump(s, open(sys.argv[2], "w"), indent=1)
 PY
 faults=loss=0.02,corrupt=0.01,duplicate=0.01,delay=0.02,delay_max_ms=2,reorder=0.01,seed=3
-echo "run_vcan_faults: --faults $faults --kill-uav 1 --at-s 3 --restart"
+echo "== A: --faults $faults --kill ugv_1 --at-s 3 --restart --stop ugv_2:6:2"
 "$root/tools/vcan" -- "$root/tools/mission_on_bus" "$bin" "$work/faults_scenario.json" "$work/run" vcan0 \
-    --faults "$faults" --kill-uav 1 --at-s 3 --restart > "$work/mission.log" 2>&1
+    --faults "$faults" --kill ugv_1 --at-s 3 --restart --stop ugv_2:6:2 > "$work/mission.log" 2>&1
 rc=$?
 cat "$work/mission.log"
-/usr/bin/python3 - "$work/run" "$work/mission.log" "$rc" <<'PY'
+# The step records read whole: lost SYNCs leave no gap, repeated ones no row (exit 3 = input problems).
+"$root/tools/timing/timing_report" --records "$work/run/timing" --out "$work/timing_report" > "$work/timing.log" 2>&1
+timing_rc=$?
+tail -n 3 "$work/timing.log"
+fail=0
+/usr/bin/python3 - "$work/run" "$work/mission.log" "$rc" "$timing_rc" <<'PY' || fail=1
 import csv, pathlib, re, sys
 out, log, rc = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]).read_text(), int(sys.argv[3])
 bad = []
-# A node was declared lost, so the run is a degraded one (exit 4), with complete outputs.
+if int(sys.argv[4]) not in (0, 1):
+    bad.append(f"timing report exit {sys.argv[4]} (its inputs have problems)")
+# Nodes were declared lost, so the run is a degraded one (exit 4), with complete outputs.
 if rc not in (0, 4):
     bad.append(f"mission exit {rc}")
 rows = list(csv.DictReader(open(out / "report.csv")))
@@ -39,9 +49,8 @@ formulas = [r["formula"] for r in rows]
 if len(rows) != 8 or len(set(formulas)) != 8:
     bad.append(f"report.csv: {len(rows)} rows for {len(set(formulas))} formulas, want 8")
 print("verdicts:", ", ".join(f"{r['formula']} {r['verdict']}" for r in rows))
-m = re.search(r"verdicts unknown from sample (\d+)", log)
-if any(r["verdict"] == "unknown" for r in rows) and not m:
-    bad.append("a verdict is unknown and the monitor does not say from when")
+if any(r["verdict"] == "unknown" for r in rows):
+    bad.append("a verdict is unknown: " + "; ".join(re.findall(r"verdicts unknown from .*", log)))
 # Exactly the corrupted frames a vehicle node was served fail its CRC check (a single flipped
 # bit always does); each node's line is its last run's.
 for p in sorted((out / "logs").glob("u[ag]v_*.log")):
@@ -52,22 +61,33 @@ for p in sorted((out / "logs").glob("u[ag]v_*.log")):
     f = re.search(r"(\d+) of them corrupted; rejected for a bad CRC (\d+)", lines[-1])
     if f is None or f.group(1) != f.group(2):
         bad.append(f"{p.name}: {lines[-1]}")
+def events(node):
+    lost = re.findall(rf"tick (\d+): {node} declared lost \((\d+) ticks", log)
+    back = re.findall(rf"tick (\d+): {node} answers again \((\d+) ticks", log)
+    return lost, back
 # The kill: declared lost 3 ticks after the last answer; the restart answers in its first tick.
-lost = re.findall(r"tick (\d+): uav 1 declared lost \((\d+) ticks", log)
-back = re.findall(r"tick (\d+): uav 1 answers again \((\d+) ticks", log)
-uav1 = (out / "logs" / "uav_1.log").read_text()
-joins = [int(t) for t in re.findall(r"uav 1: first SYNC at tick (\d+)", uav1)]
-if "restart 1" not in uav1 or not joins:
-    bad.append(f"uav 1 was not restarted ({len(joins)} runs)")
+lost, back = events("ugv 1")
+ugv1 = (out / "logs" / "ugv_1.log").read_text()
+joins = [int(t) for t in re.findall(r"ugv 1: first SYNC at tick (\d+)", ugv1)]
+if "restart 1" not in ugv1 or not joins:
+    bad.append("ugv 1 was not restarted")
 elif not lost or not back:
-    bad.append("uav 1's loss or rejoin not reported by the time master")
+    bad.append("ugv 1's loss or rejoin not reported by the time master")
 else:
     if int(lost[0][1]) != 3:
-        bad.append(f"uav 1 declared lost after {lost[0][1]} silent ticks, want 3")
+        bad.append(f"ugv 1 declared lost after {lost[0][1]} silent ticks, want 3")
     rejoin, first = int(back[-1][0]), joins[-1]
-    print(f"uav 1: declared lost at tick {lost[0][0]}, restarted process first heard tick {first}, answered again at tick {rejoin}")
+    print(f"ugv 1: declared lost at tick {lost[0][0]}, restarted process first heard tick {first}, answered again at tick {rejoin}")
     if not 0 <= rejoin - first <= 3:
-        bad.append(f"uav 1 rejoined {rejoin - first} ticks after its restart heard its first SYNC, want <= 3")
+        bad.append(f"ugv 1 rejoined {rejoin - first} ticks after its restart heard its first SYNC, want <= 3")
+# The hang: declared lost after 3 silent ticks, back once continued.
+lost, back = events("ugv 2")
+if "stopped ugv_2" not in log or "continued ugv_2" not in log:
+    bad.append("ugv 2 was not stopped and continued")
+elif not lost or not back or int(lost[0][1]) != 3:
+    bad.append(f"ugv 2: declared lost {lost}, back {back}")
+else:
+    print(f"ugv 2: declared lost at tick {lost[0][0]}, answered again at tick {back[-1][0]}")
 end = re.findall(r"fleet_sim: t = .*?(\d+) nodes lost", log)
 if not end or end[-1] != "0":
     bad.append(f"nodes lost at the end: {end[-1] if end else '?'}")
@@ -75,6 +95,28 @@ if "node exits ok" not in log:
     bad.append("not every node exited cleanly: " + (re.findall(r"node exits .*", log) or ["?"])[0])
 for b in bad:
     print("FAIL:", b)
-print("run_vcan_faults:", "ok" if not bad else f"{len(bad)} failure(s)")
+print("run_vcan_faults A:", "ok" if not bad else f"{len(bad)} failure(s)")
 sys.exit(1 if bad else 0)
 PY
+
+echo "== B: no faults, --flood 3:5"
+"$root/tools/vcan" -- "$root/tools/mission_on_bus" "$bin" "$work/faults_scenario.json" "$work/flood" vcan0 \
+    --flood 3:5 > "$work/flood.log" 2>&1
+rc=$?
+tail -n 4 "$work/flood.log"
+"$bin/fleet_mission_inproc" --scenario "$work/faults_scenario.json" --out "$work/inproc" > /dev/null || fail=1
+grep -q "flooding vcan0" "$work/flood.log" || { echo "FAIL: B: the flood did not run"; fail=1; }
+[ $rc -eq 0 ] || { echo "FAIL: B: mission exit $rc"; fail=1; }
+for f in uav_trace.csv ugv_trace.csv robustness.csv report.csv; do
+    if cmp -s "$work/flood/$f" "$work/inproc/$f"; then
+        echo "B: $f identical to the in-process run under the flood"
+    else
+        echo "FAIL: B: $f differs from the in-process run"
+        fail=1
+    fi
+done
+rejected=$(grep -ho "[0-9]* rejected frames" "$work/flood/logs"/u[ag]v_*.log | awk '{s += $1} END {print s + 0}')
+echo "B: the vehicle nodes rejected $rejected flood frames"
+[ "$rejected" -gt 0 ] || { echo "FAIL: B: no flood frame reached a node"; fail=1; }
+echo "run_vcan_faults: $([ $fail -eq 0 ] && echo ok || echo FAILED)"
+exit $fail

@@ -174,3 +174,26 @@ TEST(NodeLoopTiming, AMalformedSlowStepRequestIsIgnoredWithADiagnostic) {
         for (const Row& r : read_rows(dir + "/ugv_2.csv", header)) LONGS_EQUAL_TEXT(0, r.overrun, bad);
     }
 }
+
+TEST(NodeLoopTiming, ALostSyncLeavesNoGapAndARepeatedOneNoRow) {
+    // Ticks 7, 8, then 8 again (a copy or a replay), 10 (9 was lost), 10, 11: four steps, rows 0..3,
+    // and the report reads them as a clean run.
+    const std::string dir = kOut + "/lossy";
+    std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+    std::string timing_path = dir + "/ugv_4.csv";
+    char* argv[] = {const_cast<char*>("test"), const_cast<char*>("--timing"), &timing_path[0], nullptr};
+    const sim::CliArgs args(3, argv);
+    sim::Scenario s;
+    const hal::lnx::PosixClock clock;
+    sim::NodeLoop loop(args, s, "ugv", 4, clock);
+    int frames_seen = 0;
+    for (std::uint32_t tick : {7u, 8u, 8u, 10u, 10u, 11u}) loop.step(sync_frame(tick), [&] { ++frames_seen; });
+    LONGS_EQUAL(6, frames_seen);  // every frame still reaches the node, which refuses the repeats
+    CHECK(loop.finish());
+    std::vector<std::string> header;
+    const std::vector<Row> rows = read_rows(timing_path, header);
+    LONGS_EQUAL(4, rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) LONGS_EQUAL(static_cast<long>(i), rows[i].step);
+    std::string out;
+    LONGS_EQUAL_TEXT(0, run_report(dir, dir + "/report", out), out.c_str());
+}
