@@ -1,6 +1,8 @@
 fleet_add_cpputest(test_codec LABEL codec
-    SOURCES test_e2e.cpp test_codecs.cpp test_codec_garbage.cpp test_inbox.cpp
-    LIBS fleet_core fleet_can_codecs)
+    SOURCES test_e2e.cpp test_codecs.cpp test_codec_garbage.cpp test_inbox.cpp test_can_plan.cpp
+    LIBS fleet_core fleet_can_codecs fleet_nodes)
+# test_can_plan reads the DBC's own text (value tables, transmitters, receivers).
+target_compile_definitions(test_codec PRIVATE FLEET_DBC_PATH="${FLEET_DBC}")
 
 # Independent check: frames the C++ encoder writes decode with canmatrix (Debian's)
 # to the same physical values, and their CRCs match a Python CRC-8.

@@ -114,6 +114,8 @@ TEST(Codecs, OutOfRangeAndNonFiniteValuesAreRejectedNotWrapped) {
                                   std::numeric_limits<double>::quiet_NaN(),
                                   std::numeric_limits<double>::infinity()};
             for (double b : bad) {
+                // A saturating field sends its ends instead (test_can_plan); NaN is refused by all.
+                if (s.saturates && !std::isnan(b)) continue;
                 double v[kMaxSignalsPerFamily];
                 mid_values(f, v);
                 v[k] = b;

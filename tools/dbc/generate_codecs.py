@@ -9,6 +9,14 @@ writes OUT_DIR/fleet_can/codecs.hpp      firmware: structs of physical values, e
                                           through arrays of doubles (tests, logging, tools)
        OUT_DIR/fleet_can/secoc_plan.hpp  firmware: which IDs are SecOC-protected and the ID of
                                           each one's authenticator (attribute SecOcAuthOf)
+       OUT_DIR/fleet_can/routes.hpp      firmware: per node role (SIM, MONITOR, UAV, UGV) the
+                                          families it sends and hears (the DBC's transmitters
+                                          and receivers), for acceptance filters and replays
+
+A signal's value table (VAL_) becomes an enum class when the signal has the attribute
+FleetValueTable (its name; signals sharing it share the enum), else named constants of the
+family's struct (k<Signal><Name>, physical values). FleetSaturate = 1: the encoder clamps
+finite and infinite values beyond the field's range to its ends (NaN is still refused).
 
 Messages are grouped into families by the DBC attributes FleetFamily/FleetInstance:
 one struct per family, the instance index selects the CAN ID (base + index).
@@ -41,6 +49,11 @@ def flt(x):
     return repr(float(x)) + "f"
 
 
+def camel(snake_name):
+    """inside_obstacle -> InsideObstacle."""
+    return "".join(p.capitalize() for p in snake_name.split("_"))
+
+
 class Sig:
     def __init__(self, s):
         self.name = s.name
@@ -55,6 +68,9 @@ class Sig:
         if self.unit not in UNIT_SUFFIX:
             raise ValueError(f"{s.name}: unit '{self.unit}' has no field-name suffix")
         self.field = snake(self.name) + UNIT_SUFFIX[self.unit]
+        self.values = {int(k): str(v) for k, v in (s.values or {}).items()}
+        self.table = str(s.attributes.get("FleetValueTable", "") or "").strip('"')
+        self.saturate = int(s.attributes.get("FleetSaturate", 0) or 0) == 1
         self.integer = self.factor == 1.0 and self.offset == 0.0
         # Exact raw bounds from the physical ones (computed here, in double).
         self.raw_min = math.ceil((self.minimum - self.offset) / self.factor - 1e-6)
@@ -97,7 +113,29 @@ class Sig:
 
     def key(self):
         return (self.name, self.start, self.length, self.signed, self.factor, self.offset,
-                self.minimum, self.maximum, self.unit)
+                self.minimum, self.maximum, self.unit, sorted(self.values.items()), self.table, self.saturate)
+
+    def physical(self, raw):
+        """The physical value of a raw value; the field's ends exactly as the DBC gives them."""
+        if raw == self.raw_min:
+            return self.minimum
+        if raw == self.raw_max:
+            return self.maximum
+        return raw * self.factor + self.offset
+
+    def literal(self, value):
+        """value as a C++ literal of this field's type."""
+        if not self.integer:
+            return flt(value)
+        if self.ctype() == "bool":
+            return "true" if value else "false"
+        return f"{int(value)}" + ("" if self.signed else "u")
+
+    def constants(self):
+        """(C++ name, physical value, raw, value name) of the special values (no enumeration)."""
+        if self.table:
+            return []
+        return [(f"k{self.name}{camel(n)}", self.physical(raw), raw, n) for raw, n in sorted(self.values.items())]
 
 
 class Family:
@@ -114,6 +152,8 @@ class Family:
         self.cycle_ms = int(first.attributes.get("GenMsgCycleTime", 0))
         self.event = first.attributes.get("GenMsgSendType", "Cyclic") == "Event"
         self.comment = (first.comment or "").replace("*/", "* /")
+        self.senders = [str(fr.transmitters[0]) if fr.transmitters else "" for _, fr in self.members]
+        self.receivers = [set(str(r) for r in fr.receivers) - {"Vector__XXX"} for _, fr in self.members]
         sigs = sorted((Sig(s) for s in first.signals), key=lambda s: s.start)
         names = [s.name for s in sigs[:2]]
         if tuple(names) != E2E or sigs[0].start != 0 or sigs[1].start != 8:
@@ -137,6 +177,78 @@ class Family:
         return self
 
 
+def family_mask(fam, all_ids):
+    """The acceptance mask of fam's smallest aligned block of IDs (power of two) that holds
+    every instance and no other frame's ID: 0x7FF for a single message, 0x7E0 for a 32-ID family."""
+    size = 1
+    while size < len(fam.members):
+        size *= 2
+    if fam.base_id % size != 0:
+        raise ValueError(f"{fam.name}: base 0x{fam.base_id:03X} is not aligned to its {size}-ID block")
+    own = set(range(fam.base_id, fam.base_id + len(fam.members)))
+    stray = [i for i in all_ids if fam.base_id <= i < fam.base_id + size and i not in own]
+    if stray:
+        raise ValueError(f"{fam.name}: its {size}-ID block holds 0x{stray[0]:03X} of another family")
+    return 0x7FF & ~(size - 1)
+
+
+def check_value_tables(fams):
+    """Signals sharing an enumeration name have the same codes and names; returns name -> (sig, users)."""
+    tables = {}
+    for f in fams:
+        for s in f.payload:
+            if s.saturate and s.integer:
+                raise ValueError(f"{f.name}.{s.name}: FleetSaturate is for scaled fields")
+            for raw in s.values:
+                if not s.raw_min <= raw <= s.raw_max:
+                    raise ValueError(f"{f.name}.{s.name}: value {raw} outside [{s.raw_min}, {s.raw_max}]")
+            if not s.table:
+                continue
+            if not s.integer or sorted(s.values) != list(range(s.raw_min, s.raw_max + 1)):
+                raise ValueError(f"{f.name}.{s.name}: enumeration {s.table} must name every code of an integer field")
+            if s.table in tables and tables[s.table][0].values != s.values:
+                raise ValueError(f"{f.name}.{s.name}: value table {s.table} differs from {tables[s.table][1][0]}'s")
+            tables.setdefault(s.table, (s, []))[1].append(f"{f.name}.{s.name}")
+    return tables
+
+
+ROLES = (("Sim", "SIM"), ("Monitor", "MONITOR"), ("Uav", "UAV"), ("Ugv", "UGV"))
+
+
+def routes(fams, ecus):
+    """role -> ([(family, own)] it sends, [(family, own)] it hears), from transmitters/receivers.
+    own: vehicle i sends / hears instance i only."""
+    vehicles = {r: sorted(e for e in ecus if re.fullmatch(rf"{r}_\d\d", e)) for _, r in ROLES[2:]}
+    out = {r: ([], []) for _, r in ROLES}
+    for f in fams:
+        n = len(f.members)
+        for _, r in ROLES:
+            if r in ("SIM", "MONITOR"):
+                if all(s == r for s in f.senders):
+                    out[r][0].append((f, False))
+                elif any(s == r for s in f.senders):
+                    raise ValueError(f"{f.name}: {r} sends some instances only")
+                heard = [r in rx for rx in f.receivers]
+                if all(heard):
+                    out[r][1].append((f, False))
+                elif any(heard):
+                    raise ValueError(f"{f.name}: {r} hears some instances only")
+                continue
+            names = vehicles[r]
+            if all(s == f"{r}_{k:02d}" for k, s in enumerate(f.senders)):
+                out[r][0].append((f, True))
+            elif any(s.startswith(r + "_") for s in f.senders):
+                raise ValueError(f"{f.name}: {r} instance k must be sent by {r}_k")
+            heard = [sorted(x for x in rx if x in names) for rx in f.receivers]
+            if all(h == names for h in heard):
+                out[r][1].append((f, False))
+            elif all(h == [f"{r}_{k:02d}"] for k, h in enumerate(heard)):
+                out[r][1].append((f, True))
+            elif any(heard):
+                raise ValueError(f"{f.name}: {r} must hear every instance or its own one ({n} instances)")
+    return out
+
+
 def load_families(dbc_path):
     """(codec families, SecOC pairs): authenticator frames get no codec (firmware/core/secoc.hpp
     packs them); each becomes a (protected base, authenticator base, instances) pair."""
@@ -152,6 +264,9 @@ def load_families(dbc_path):
         codec[name] = Family(name)
         codec[name].members = members
     codec = sorted((f.finish() for f in codec.values()), key=lambda f: f.base_id)
+    all_ids = [fr.arbitration_id.id for fr in db.frames]
+    for f in codec:
+        f.mask = family_mask(f, all_ids)
     by_name = {f.name: f for f in codec}
     pairs = []
     for name, (of, members) in sorted(auth.items()):
@@ -164,7 +279,7 @@ def load_families(dbc_path):
         if any(int(fr.size) != 5 for _, fr in members):
             raise ValueError(f"{name}: authenticator frames have 5 data bytes (core::kSecOcAuthFrameBytes)")
         pairs.append((p.base_id, ids[0], len(ids), p.type))
-    return codec, sorted(pairs)
+    return codec, sorted(pairs), [str(e.name) for e in db.ecus]
 
 
 def emit_secoc_plan(pairs):
@@ -195,10 +310,23 @@ def emit_struct(f):
            f"    static constexpr std::uint8_t kDlc = {f.dlc}u;",
            f"    static constexpr std::uint16_t kCycleTimeMs = {f.cycle_ms}u;",
            f"    static constexpr bool kEvent = {'true' if f.event else 'false'};",
-           "    std::uint8_t alive_counter = 0;  ///< 0..15, set by the sender (core::AliveCounterTx)"]
+           f"    /// Acceptance mask of the family's aligned block of IDs (with base: every instance).",
+           f"    static constexpr std::uint32_t kFamilyMask = 0x{f.mask:03X}u;"]
+    for s in f.payload:
+        t = s.ctype()
+        step = "" if s.integer else f", k{s.name}Step = {flt(s.factor)}"
+        out.append(f"    static constexpr {t} k{s.name}Min = {s.literal(s.minimum)}, k{s.name}Max = {s.literal(s.maximum)}"
+                   f"{step};")
+        for name, value, raw, vname in s.constants():
+            out.append(f"    static constexpr {t} {name} = {s.literal(value)};  ///< raw {raw}: {vname}")
+    out.append("    std::uint8_t alive_counter = 0;  ///< 0..15, set by the sender (core::AliveCounterTx)")
     for s in f.payload:
         rng = f"[{s.minimum:g}, {s.maximum:g}]" + (f" {s.unit}" if s.unit else "")
         res = "" if s.integer else f", step {s.factor:g}"
+        if s.table:
+            res += f", codes: enum class {s.table}"
+        if s.saturate:
+            res += ", saturated by encode()"
         init = "false" if s.ctype() == "bool" else "0"
         out.append(f"    {s.ctype()} {s.field} = {init};  ///< {rng}{res}")
     out.append("};")
@@ -221,7 +349,8 @@ def emit_encode(f):
         else:
             out += [f"    {{",
                     f"        std::int64_t raw = 0;",
-                    f"        const CodecStatus st = detail::to_raw(m.{s.field}, {flt(s.factor)}, {flt(s.offset)}, "
+                    f"        const CodecStatus st = detail::{'to_raw_saturating' if s.saturate else 'to_raw'}"
+                    f"(m.{s.field}, {flt(s.factor)}, {flt(s.offset)}, "
                     f"{flt(s.minimum)}, {flt(s.maximum)}, {s.raw_min}LL, {s.raw_max}LL, raw);",
                     f"        if (st != CodecStatus::Ok) return st;",
                     f"        bits |= detail::place(raw, {s.start}u, {s.length}u);",
@@ -307,6 +436,15 @@ inline CodecStatus to_raw(float value, float factor, float offset, float min, fl
     return CodecStatus::Ok;
 }
 
+/// As to_raw for a field whose ends mean "at most / at least" (DBC FleetSaturate): values beyond
+/// [min, max], infinities included, are sent as the end; NaN is refused.
+inline CodecStatus to_raw_saturating(float value, float factor, float offset, float min, float max,
+                                     std::int64_t raw_min, std::int64_t raw_max, std::int64_t& raw) {
+    if (!(value == value)) return CodecStatus::NotFinite;
+    const float v = value < min ? min : (value > max ? max : value);
+    return to_raw(v, factor, offset, min, max, raw_min, raw_max, raw);
+}
+
 /// Writes the packed bits little-endian and the E2E CRC into byte 0.
 inline void finish(std::uint64_t bits, std::uint32_t id, std::uint8_t dlc, hal::CanFrame& out) {
     hal::CanFrame f;
@@ -335,8 +473,26 @@ inline CodecStatus open(const hal::CanFrame& in, std::uint32_t base_id, std::uin
 """
 
 
+def emit_enums(tables):
+    out = []
+    for name, (sig, users) in sorted(tables.items()):
+        t = sig.ctype()
+        codes = sorted(sig.values.items())
+        out += [f"/// DBC value table {name} ({', '.join(users)}).",
+                f"enum class {name} : {t} {{ " + ", ".join(f"{camel(n)} = {raw}" for raw, n in codes) + " };",
+                f"/// The raw field value of v.",
+                f"constexpr {t} code({name} v) {{ return static_cast<{t}>(v); }}",
+                f"/// The DBC's name of v.",
+                f"constexpr const char* value_name({name} v) {{",
+                "    switch (v) {"]
+        out += [f'        case {name}::{camel(n)}: return "{n}";' for _, n in codes]
+        out += ["    }", '    return "";', "}", ""]
+    return out
+
+
 def emit_codecs(fams, dbc_name):
     out = [CODECS_HEAD.rstrip("\n"), ""]
+    out += emit_enums(check_value_tables(fams))
     for f in fams:
         out += emit_struct(f)
     for f in fams:
@@ -368,6 +524,7 @@ struct SignalInfo {
     std::int64_t raw_min, raw_max;
     std::uint8_t start, length;
     bool is_signed;
+    bool saturates;  ///< encode() clamps values beyond [minimum, maximum] (DBC FleetSaturate)
 };
 
 struct FamilyInfo {
@@ -401,7 +558,7 @@ def emit_catalogue(fams):
         for s in f.payload:
             rows.append(f'    {{"{s.name}", "{s.field}", "{s.unit}", {s.factor!r}, {s.offset!r}, {s.minimum!r}, '
                         f'{s.maximum!r}, {s.raw_min}LL, {s.raw_max}LL, {s.start}u, {s.length}u, '
-                        f'{"true" if s.signed else "false"}}},')
+                        f'{"true" if s.signed else "false"}, {"true" if s.saturate else "false"}}},')
         out += [f"inline constexpr SignalInfo k{f.type}Signals[] = {{"] + rows + ["};"]
         out += [f"inline CodecStatus encode_{f.type}(const double* v, std::uint8_t alive, std::uint8_t instance, "
                 f"hal::CanFrame& out) {{",
@@ -431,6 +588,28 @@ def emit_catalogue(fams):
         out.append(f'    {{"{f.name}", 0x{f.base_id:03X}u, {len(f.members)}u, {f.dlc}u, {f.cycle_ms}u, '
                    f'{"true" if f.event else "false"}, catalogue_detail::k{f.type}Signals, '
                    f'{len(f.payload)}u, catalogue_detail::encode_{f.type}, catalogue_detail::decode_{f.type}}},')
+    out += ["};", ""]
+    out += ["/// Every named value of the DBC's value tables (VAL_) and the generated constant it became:",
+            "/// the enum's code and name, or the struct constant's physical value (tests/codec compares",
+            "/// them with the DBC's text).",
+            "struct ValueInfo {",
+            "    const char* family;",
+            "    const char* signal;",
+            "    std::int64_t raw;",
+            "    const char* name;      ///< from the generated enum (value_name) or the VAL_ entry",
+            "    double constant;       ///< the enum's code, or the constant's physical value",
+            "    bool enumeration;",
+            "};", "",
+            "inline constexpr ValueInfo kValues[] = {"]
+    for f in fams:
+        for s in f.payload:
+            if s.table:
+                for raw, n in sorted(s.values.items()):
+                    e = f"{s.table}::{camel(n)}"
+                    out.append(f'    {{"{f.name}", "{s.name}", {raw}LL, value_name({e}), '
+                               f'static_cast<double>(code({e})), true}},')
+            for cname, _, raw, n in s.constants():
+                out.append(f'    {{"{f.name}", "{s.name}", {raw}LL, "{n}", static_cast<double>({f.type}::{cname}), false}},')
     out += ["};", "",
             "/// The family an identifier belongs to (and the vehicle index), or nullptr. O(families).",
             "inline const FamilyInfo* find_family(std::uint32_t id, std::uint8_t* instance = nullptr) {",
@@ -446,6 +625,39 @@ def emit_catalogue(fams):
     return "\n".join(out)
 
 
+def emit_routes(fams, ecus):
+    r = routes(fams, ecus)
+    out = ["#pragma once",
+           "// GENERATED by tools/dbc/generate_codecs.py from can_dbc/fleet.dbc -- do not edit.",
+           "// Which families each node role sends and hears: the DBC's transmitters and receivers.",
+           "// own_instance: vehicle i sends / hears instance i only (base_id + i); otherwise every",
+           "// instance (a vehicle hears them through the family's block, base_id / family_mask).",
+           "#include <cstdint>", "", '#include "fleet_can/codecs.hpp"', "", "namespace fleet::can {", "",
+           "/// An acceptance mask that matches one identifier.",
+           "constexpr std::uint32_t kExactIdMask = 0x7FFu;", "",
+           "struct Route {",
+           "    std::uint32_t base_id;",
+           "    std::uint8_t instances;",
+           "    std::uint32_t family_mask;",
+           "    bool own_instance;",
+           "};", ""]
+    for camel_role, role in ROLES:
+        for what, k in (("Sends", 0), ("Receives", 1)):
+            rows = r[role][k]
+            out.append(f"/// What {role} {'sends' if k == 0 else 'hears'}.")
+            if not rows:
+                out += [f"inline constexpr const Route* k{camel_role}{what} = nullptr;",
+                        f"constexpr std::uint8_t k{camel_role}{what}Count = 0u;", ""]
+                continue
+            out.append(f"inline constexpr Route k{camel_role}{what}[] = {{")
+            for f, own in rows:
+                out.append(f"    {{{f.type}::kBaseId, {f.type}::kInstances, {f.type}::kFamilyMask, "
+                           f"{'true' if own else 'false'}}},  // {f.name}")
+            out += ["};", f"constexpr std::uint8_t k{camel_role}{what}Count = {len(rows)}u;", ""]
+    out += ["}  // namespace fleet::can", ""]
+    return "\n".join(out)
+
+
 def write_if_changed(path, text):
     path.parent.mkdir(parents=True, exist_ok=True)
     if not path.exists() or path.read_text() != text:
@@ -458,11 +670,14 @@ def main(argv):
         return 2
     dbc, out_dir = Path(argv[1]), Path(argv[2])
     try:
-        fams, pairs = load_families(dbc)
+        fams, pairs, ecus = load_families(dbc)
+        routes_text = emit_routes(fams, ecus)
+        codecs_text = emit_codecs(fams, dbc.name)
     except ValueError as e:
         print(f"{dbc}: {e}", file=sys.stderr)
         return 1
-    write_if_changed(out_dir / "fleet_can" / "codecs.hpp", emit_codecs(fams, dbc.name))
+    write_if_changed(out_dir / "fleet_can" / "codecs.hpp", codecs_text)
+    write_if_changed(out_dir / "fleet_can" / "routes.hpp", routes_text)
     write_if_changed(out_dir / "fleet_can" / "catalogue.hpp", emit_catalogue(fams))
     write_if_changed(out_dir / "fleet_can" / "secoc_plan.hpp", emit_secoc_plan(pairs))
     return 0

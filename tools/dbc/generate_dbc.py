@@ -4,6 +4,7 @@
   generate_dbc.py OUT.dbc      write the DBC
   generate_dbc.py --check DBC  exit 1 if DBC differs from what the plan generates
 """
+import re
 import sys
 from pathlib import Path
 
@@ -61,26 +62,54 @@ def check_plan(fams):
             top = raw_top(s)
             if s.maximum is not None and s.maximum > top + 1e-9:
                 raise ValueError(f"{fam.name}.{s.name}: max {s.maximum} exceeds raw range {top}")
+            check_values(fam, s)
+        for i in range(fam.instances):
+            plan.receiver_nodes(fam, i)
+
+
+def check_values(fam, s):
+    """A value table names raw values inside the field's range; an enumeration names every code."""
+    where = f"{fam.name}.{s.name}"
+    lo = round((s.minimum - s.offset) / s.factor)
+    hi = round(((s.maximum if s.maximum is not None else raw_top(s)) - s.offset) / s.factor)
+    for raw, name in s.values.items():
+        if not lo <= raw <= hi:
+            raise ValueError(f"{where}: value {raw} ({name}) outside the raw range [{lo}, {hi}]")
+        if not re.fullmatch(r"[a-z][a-z0-9_]*", name):
+            raise ValueError(f"{where}: value name '{name}' is not snake_case")
+    if s.table and (s.factor != 1.0 or s.offset != 0.0 or sorted(s.values) != list(range(lo, hi + 1))):
+        raise ValueError(f"{where}: enumeration {s.table} must be an integer field naming every code {lo}..{hi}")
+    if s.saturate and s.factor == 1.0 and s.offset == 0.0:
+        raise ValueError(f"{where}: saturate is for scaled fields (integers are saturated by their sender)")
 
 
 def render(fams):
     check_plan(fams)
     msgs = messages(fams)
-    lines = ['VERSION "fleet 1"', "", "", "NS_ :", "\tCM_", "\tBA_DEF_", "\tBA_", "\tBA_DEF_DEF_", "",
+    lines = ['VERSION "fleet 1"', "", "", "NS_ :", "\tCM_", "\tBA_DEF_", "\tBA_", "\tVAL_", "\tBA_DEF_DEF_", "",
              "BS_:", "", "BU_: " + " ".join(plan.nodes()), "", ""]
     comments = []
     attrs = []
+    value_tables = []
     for can_id, name, fam, inst, sender in msgs:
         lines.append(f"BO_ {can_id} {name}: {fam.dlc} {sender}")
         comments.append(f'CM_ BO_ {can_id} "{fam.comment}";')
+        receivers = ",".join(plan.receiver_nodes(fam, inst)) or "Vector__XXX"
         for s in all_signals(fam):
             sign = "-" if s.signed else "+"
             top = s.maximum if s.maximum is not None else raw_top(s)
             order = 0 if s.big_endian else 1
             lines.append(f' SG_ {s.name} : {s.start}|{s.length}@{order}{sign} ({num(s.factor)},{num(s.offset)}) '
-                         f'[{num(s.minimum)}|{num(top)}] "{s.unit}" {fam.receivers}')
+                         f'[{num(s.minimum)}|{num(top)}] "{s.unit}" {receivers}')
             if s.comment:
                 comments.append(f'CM_ SG_ {can_id} {s.name} "{s.comment}";')
+            if s.values:
+                pairs = " ".join(f'{raw} "{n}"' for raw, n in sorted(s.values.items()))
+                value_tables.append(f"VAL_ {can_id} {s.name} {pairs} ;")
+            if s.table:
+                attrs.append(f'BA_ "FleetValueTable" SG_ {can_id} {s.name} "{s.table}";')
+            if s.saturate:
+                attrs.append(f'BA_ "FleetSaturate" SG_ {can_id} {s.name} 1;')
         lines.append("")
         attrs.append(f'BA_ "GenMsgCycleTime" BO_ {can_id} {fam.cycle_ms};')
         attrs.append(f'BA_ "GenMsgSendType" BO_ {can_id} {0 if fam.send_type == "Cyclic" else 1};')
@@ -98,6 +127,8 @@ def render(fams):
         'BA_DEF_ BO_ "FleetFamily" STRING ;',
         'BA_DEF_ BO_ "FleetInstance" INT 0 31;',
         'BA_DEF_ BO_ "SecOcAuthOf" STRING ;',
+        'BA_DEF_ SG_ "FleetValueTable" STRING ;',
+        'BA_DEF_ SG_ "FleetSaturate" INT 0 1;',
         'BA_DEF_DEF_ "BusType" "CAN";',
         'BA_DEF_DEF_ "Baudrate" 1000000;',
         'BA_DEF_DEF_ "GenMsgCycleTime" 0;',
@@ -105,10 +136,12 @@ def render(fams):
         'BA_DEF_DEF_ "FleetFamily" "";',
         'BA_DEF_DEF_ "FleetInstance" 0;',
         'BA_DEF_DEF_ "SecOcAuthOf" "";',
+        'BA_DEF_DEF_ "FleetValueTable" "";',
+        'BA_DEF_DEF_ "FleetSaturate" 0;',
         'BA_ "BusType" "CAN";',
         'BA_ "Baudrate" 1000000;',
     ]
-    return "\n".join(lines + header_comment + comments + [""] + defs + attrs) + "\n"
+    return "\n".join(lines + header_comment + comments + [""] + defs + attrs + value_tables) + "\n"
 
 
 def main(argv):
