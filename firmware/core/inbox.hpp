@@ -38,14 +38,22 @@ public:
     /// Decodes and sequence-checks f; stores it on success. Rejections are counted in
     /// `rejects` with their reason and never change the stored value. O(fields).
     CodecStatus offer(const hal::CanFrame& f, RejectCounters& rejects) {
-        return offer(f, rejects, [](const Msg&) { return CodecStatus::Ok; });
+        std::uint8_t instance = 0;
+        return offer(f, rejects, instance);
+    }
+
+    /// As offer(); on Ok, `instance` is the sender's index (the frame's ID within the family),
+    /// the one to read with latest(instance). Unchanged on a rejection.
+    CodecStatus offer(const hal::CanFrame& f, RejectCounters& rejects, std::uint8_t& instance) {
+        return offer(f, rejects, instance, [](const Msg&) { return CodecStatus::Ok; });
     }
 
     /// As offer(), with a content check (`validate(msg)` returns Ok or a reason, e.g. Stale)
     /// that runs before the sequence check: a frame it refuses does not advance the sender's
     /// alive counter, so a forged frame cannot make the real next one look repeated.
     template <class Validate>
-    CodecStatus offer(const hal::CanFrame& f, RejectCounters& rejects, Validate&& validate) {
+    CodecStatus offer(const hal::CanFrame& f, RejectCounters& rejects, std::uint8_t& instance_out,
+                      Validate&& validate) {
         Msg m;
         std::uint8_t instance = 0;
         CodecStatus st = decode(f, m, instance);  // generated codec, found by ADL
@@ -60,6 +68,7 @@ public:
         latest_[instance] = m;
         received_mask_ |= (1ull << instance);
         ++accepted_[instance];
+        instance_out = instance;
         return st;
     }
 

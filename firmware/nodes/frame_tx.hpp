@@ -16,10 +16,12 @@ struct TxCounters {
     std::uint32_t tx_failed = 0;       ///< the port refused the frame
 };
 
+/// Sends msg as instance `instance` of its family; `sent` is the frame that went out.
 template <class Msg>
-bool send_frame(hal::CanPort& port, Msg& msg, std::uint8_t instance, core::AliveCounterTx& counter, TxCounters& tx) {
+bool send_frame(hal::CanPort& port, Msg& msg, std::uint8_t instance, core::AliveCounterTx& counter, TxCounters& tx,
+                hal::CanFrame& sent) {
     msg.alive_counter = counter.peek();
-    hal::CanFrame frame;
+    hal::CanFrame& frame = sent;
     if (can::encode(msg, instance, frame) != core::CodecStatus::Ok) {
         ++tx.encode_refused;
         return false;
@@ -30,6 +32,12 @@ bool send_frame(hal::CanPort& port, Msg& msg, std::uint8_t instance, core::Alive
     }
     counter.advance();
     return true;
+}
+
+template <class Msg>
+bool send_frame(hal::CanPort& port, Msg& msg, std::uint8_t instance, core::AliveCounterTx& counter, TxCounters& tx) {
+    hal::CanFrame frame;
+    return send_frame(port, msg, instance, counter, tx, frame);
 }
 
 }  // namespace fleet::nodes

@@ -10,28 +10,35 @@ using monitor::LocType;
 
 namespace {
 
-constexpr float kUnboundedM = 500.0f;     // MON_Robustness: the field's ends stand for +-infinity
-constexpr float kMemberLowM = -163.84f;   // MON_Members: the field's ends
-constexpr float kMemberHighM = 163.82f;
-constexpr float kAdviceRhoM = 300.0f;     // MON_Advice.Rho saturates here
-constexpr float kAdviceRateMps = 8.0f;
 constexpr std::uint32_t kRobustnessEvery = 2;  // ticks (the DBC's 200 ms)
 constexpr std::uint32_t kMembersEvery = 5;     // ticks (500 ms)
 constexpr std::uint32_t kTargetEvery = 10;     // ticks (MON_Target at most once per second per UGV)
 constexpr float kNoTargetM = 1.0e4f;           // "no x* yet": phi4's predicate is far below 0 there
 
-float clamp(float v, float lo, float hi) {
-    if (!(v == v)) return 0.0f;  // never NaN on the bus
-    return v < lo ? lo : (v > hi ? hi : v);
-}
-float to_field(float v) { return clamp(v, -kUnboundedM, kUnboundedM); }
+// Values beyond a field's range (the robustness' infinities included) are sent as its ends by
+// the saturating encoders (DBC FleetSaturate); a NaN is sent as 0, never put on the bus.
+float nan_as_zero(float v) { return v == v ? v : 0.0f; }
 
 std::uint8_t verdict_code(monitor::Verdict v, bool unknown) {
-    if (unknown) return 3;
-    if (v == monitor::Verdict::Satisfied) return 1;
-    if (v == monitor::Verdict::Violated) return 2;
-    return 0;
+    if (unknown) return can::code(can::Verdict::Unknown);
+    if (v == monitor::Verdict::Satisfied) return can::code(can::Verdict::Satisfied);
+    if (v == monitor::Verdict::Violated) return can::code(can::Verdict::Violated);
+    return can::code(can::Verdict::Open);
 }
+
+// MON_Advice.Level carries the policy's level as it is.
+static_assert(can::code(can::AdviceLevel::Clear) == static_cast<std::uint8_t>(guidance::AdviceLevel::Clear) &&
+                  can::code(can::AdviceLevel::Warning) == static_cast<std::uint8_t>(guidance::AdviceLevel::Warning) &&
+                  can::code(can::AdviceLevel::Critical) == static_cast<std::uint8_t>(guidance::AdviceLevel::Critical),
+              "guidance::AdviceLevel and the DBC's AdviceLevel table differ");
+// MON_Target.Reason carries the target check's verdict as it is.
+static_assert(can::code(can::TargetReason::InsideObstacle) ==
+                      static_cast<std::uint8_t>(guidance::TargetVerdict::InsideObstacle) &&
+                  can::code(can::TargetReason::InsideMargin) ==
+                      static_cast<std::uint8_t>(guidance::TargetVerdict::InsideMargin) &&
+                  can::code(can::TargetReason::MovingTrack) ==
+                      static_cast<std::uint8_t>(guidance::TargetVerdict::MovingTrack),
+              "guidance::TargetVerdict and the DBC's TargetReason table differ");
 
 }  // namespace
 
@@ -72,32 +79,26 @@ void MonitorNode::on_frame(const hal::CanFrame& f) {
     if (sync_in_.owns(f)) {
         if (sync_gate_.offer(sync_in_, f, rejects_)) on_sync(sync_in_.latest(0));
     } else if (uav_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UavState::kBaseId);
-        if (uav_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (uav_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UavState& m = uav_in_.latest(i);
         uav_hist_[i].put(m.tick_echo, PlanePoint{m.pos_x_m, m.pos_y_m});
     } else if (ugv_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UgvState::kBaseId);
-        if (ugv_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (ugv_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UgvState& m = ugv_in_.latest(i);
         ugv_hist_[i].put(m.tick_echo, PlanePoint{m.pos_x_m, m.pos_y_m});
     } else if (centroid_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UavCentroid::kBaseId);
-        if (centroid_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (centroid_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UavCentroid& m = centroid_in_.latest(i);
         cen_hist_[i].put(m.tick_echo, PlanePoint{m.centroid_x_m, m.centroid_y_m});
     } else if (handoff_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UavHandoff::kBaseId);
-        if (handoff_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (handoff_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UavHandoff& h = handoff_in_.latest(i);
-        if (h.ugv_index >= config_.ugvs) return;
-        const std::uint8_t b = h.ugv_index;
         // A repeated handoff (same x*) keeps the correction; a new x* is checked afresh.
-        if (has_target_[b] && h.target_x_m == original_x_[b] && h.target_y_m == original_y_[b]) return;
-        has_target_[b] = true;
-        corrected_[b] = false;
-        original_x_[b] = target_x_[b] = h.target_x_m;
-        original_y_[b] = target_y_[b] = h.target_y_m;
+        if (h.ugv_index < config_.ugvs) targets_[h.ugv_index].take_handoff(h.target_x_m, h.target_y_m);
     }
     // Everything else (setpoints, statuses, advice) is not part of the formulas.
 }
@@ -110,10 +111,11 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
     // tick-tagged histories), so the engine's sample index stays the mission's tick.
     // The last sample is the last planning tick's, also when the SYNC that ends the mission is a
     // repetition (the time master repeats it until it has every verdict, docs/design.md §6).
+    const bool ended = sync.phase == can::code(can::Phase::Ended);
     const std::uint32_t samples_end =
-        sync.phase == 2 && config_.end_tick != 0 && config_.end_tick < sync.tick ? config_.end_tick : sync.tick;
+        ended && config_.end_tick != 0 && config_.end_tick < sync.tick ? config_.end_tick : sync.tick;
     for (std::uint32_t t = states_tick_; has_states_ && !finished_ && t < samples_end; ++t) take_sample(t);
-    if (sync.phase == 2) {
+    if (ended) {
         if (!finished_) engine_.finish();
         finished_ = true;
         publish(true);  // again on a repeated end: a lost verdict is sent once more
@@ -121,7 +123,7 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
         has_states_ = true;
         states_tick_ = sync.tick;
         phase_ = sync.phase;
-        if (sync.phase == 1) {
+        if (sync.phase == can::code(can::Phase::Planning)) {
             guide(sync.tick);
             if (config_.correct_targets) check_targets(sync.tick);
         }
@@ -130,16 +132,18 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
     }
     step_stats_.record(start, cpu_clock_.now_ns(), start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
     can::MonStatus st;  // last frame of the tick (docs/design.md §6)
-    st.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, 65535u));
-    st.step_time_max_us = static_cast<std::uint16_t>(core::saturate(step_stats_.max_ns() / hal::kNsPerUs, 65535u));
-    st.overruns = static_cast<std::uint8_t>(core::saturate(step_stats_.overruns(), 255u));
-    st.rx_rejected = static_cast<std::uint8_t>(core::saturate(rejects_.total(), 255u));
+    using Status = can::MonStatus;
+    st.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, Status::kStepTimeMax));
+    st.step_time_max_us =
+        static_cast<std::uint16_t>(core::saturate(step_stats_.max_ns() / hal::kNsPerUs, Status::kStepTimeMaxMax));
+    st.overruns = static_cast<std::uint8_t>(core::saturate(step_stats_.overruns(), Status::kOverrunsMax));
+    st.rx_rejected = static_cast<std::uint8_t>(core::saturate(rejects_.total(), Status::kRxRejectedMax));
     send(st, status_tx_);
 }
 
 void MonitorNode::take_sample(std::uint32_t k) {
     const auto echo = static_cast<std::uint8_t>(k & 0xFFu);
-    const bool coverage = phase_ == 0;  // the phase tick k belonged to
+    const bool coverage = phase_ == can::code(can::Phase::Coverage);  // the phase tick k belonged to
     bool trustworthy = true;
     const auto age_ok = [&](std::uint8_t age, std::uint8_t hold = kHoldTicks) {
         if (age != 0) ++counters_.stale_values;
@@ -172,10 +176,11 @@ void MonitorNode::take_sample(std::uint32_t k) {
         // phi4 needs the handoff's x*. The UAVs repeat it every second; until it is here the
         // sample carries a target far away (phi4's F cannot pick a fake "reached" from it), and
         // only beyond kTargetWaitTicks into planning is the sample untrustworthy.
-        if (!coverage && !has_target_[i]) {
+        const HandoffTarget& target = targets_[i];
+        if (!coverage && !target.has) {
             if (planning_samples_ > kTargetWaitTicks) trustworthy = false;
         }
-        const float tx = has_target_[i] ? target_x_[i] : kNoTargetM, ty = has_target_[i] ? target_y_[i] : kNoTargetM;
+        const float tx = target.has ? target.x_m : kNoTargetM, ty = target.has ? target.y_m : kNoTargetM;
         snapshot_.set({LocType::Ugv, i}, monitor::Location{ugv_x_[i], ugv_y_[i], tx, ty});
     }
     if (!coverage) ++planning_samples_;
@@ -204,16 +209,15 @@ void MonitorNode::publish(bool final_report) {
         if (final_report) {
             can::MonVerdict v;
             v.formula = f;
-            v.agent = 63;  // the aggregate decides; the engine does not single out an agent
-            v.robustness_m = to_field(r.rho0_final ? r.rho0 : r.bounds.lo);
-            const float decided = static_cast<float>(r.decided_at) * tick_period_s_;
-            v.decided_at_s = decided > 655.35f ? 655.35f : decided;
+            v.agent = can::MonVerdict::kAgentAggregate;  // the engine does not single out an agent
+            v.robustness_m = nan_as_zero(r.rho0_final ? r.rho0 : r.bounds.lo);
+            v.decided_at_s = static_cast<float>(r.decided_at) * tick_period_s_;
             v.verdict = verdict;
             send(v, verdict_tx_);
         } else if (f < can::MonRobustness::kInstances) {
             can::MonRobustness m;
-            m.rob_lower_m = to_field(r.rho0_final ? r.rho0 : r.bounds.lo);
-            m.rob_upper_m = to_field(r.rho0_final ? r.rho0 : r.bounds.hi);
+            m.rob_lower_m = nan_as_zero(r.rho0_final ? r.rho0 : r.bounds.lo);
+            m.rob_upper_m = nan_as_zero(r.rho0_final ? r.rho0 : r.bounds.hi);
             m.verdict = verdict;
             send(m, robustness_tx_[f], f);
         }
@@ -233,12 +237,12 @@ void MonitorNode::guide(std::uint32_t tick) {
         const float rho = member_values_[s].lo;
         const guidance::Advice a = policy_[b].step(rho, config_.advice);
         can::MonAdvice m;
-        m.rho_m = clamp(a.rho_m, -kAdviceRhoM, kAdviceRhoM);
-        m.rho_rate_mps = clamp(a.rate_mps, -kAdviceRateMps, kAdviceRateMps);
+        m.rho_m = nan_as_zero(a.rho_m);
+        m.rho_rate_mps = nan_as_zero(a.rate_mps);
         const bool advise = config_.monitored && a.level != guidance::AdviceLevel::Clear;
-        m.margin_add_m = config_.monitored ? clamp(a.margin_add_m, 0.0f, 2.55f) : 0.0f;
-        m.gamma_scale = config_.monitored ? clamp(a.gamma_scale, 0.0f, 1.0f) : 1.0f;
-        m.level = config_.monitored ? static_cast<std::uint8_t>(a.level) : 0u;
+        m.margin_add_m = config_.monitored ? nan_as_zero(a.margin_add_m) : 0.0f;
+        m.gamma_scale = config_.monitored ? nan_as_zero(a.gamma_scale) : can::MonAdvice::kGammaScaleNone;
+        m.level = config_.monitored ? static_cast<std::uint8_t>(a.level) : can::code(can::AdviceLevel::Clear);
         if (send(m, advice_tx_[b], b) && advise) ++counters_.advice_sent;
     }
 }
@@ -248,16 +252,17 @@ void MonitorNode::check_targets(std::uint32_t tick) {
     const float t_s = static_cast<float>(tick) * tick_period_s_;
     const float margin = config_.advice.base_margin_m + (config_.monitored ? config_.advice.margin_max_m : 0.0f);
     for (std::uint8_t b = 0; b < config_.ugvs && b < kUgvs; ++b) {
-        if (!has_target_[b]) continue;
-        if (corrected_[b] && tick - target_sent_tick_[b] < kTargetEvery) continue;
-        if (corrected_[b]) {  // repeated once per second, so a lost frame costs a UGV at most 1 s
+        HandoffTarget& target = targets_[b];
+        if (!target.has) continue;
+        if (target.corrected && tick - target_sent_tick_[b] < kTargetEvery) continue;
+        if (target.corrected) {  // repeated once per second, so a lost frame costs a UGV at most 1 s
             can::MonTarget m;
-            m.target_x_m = target_x_[b];
-            m.target_y_m = target_y_[b];
+            m.target_x_m = target.x_m;
+            m.target_y_m = target.y_m;
             m.reason = last_reason_[b];
             if (send(m, target_tx_[b], b)) target_sent_tick_[b] = tick;
         }
-        const guidance::TargetCheck c = guidance::check_target(target_x_[b], target_y_[b], tracked_, config_.obstacles,
+        const guidance::TargetCheck c = guidance::check_target(target.x_m, target.y_m, tracked_, config_.obstacles,
                                                                t_s, config_.t_f_s, margin + config_.target_clearance_m,
                                                                config_.reach_epsilon_m);
         if (c.verdict == guidance::TargetVerdict::Safe) continue;
@@ -271,9 +276,7 @@ void MonitorNode::check_targets(std::uint32_t tick) {
         m.reason = static_cast<std::uint8_t>(c.verdict);
         if (!send(m, target_tx_[b], b)) continue;  // out of the CAN range: not sent, counted by tx_
         last_reason_[b] = m.reason;
-        target_x_[b] = c.x_m;
-        target_y_[b] = c.y_m;
-        corrected_[b] = true;
+        target.correct(c.x_m, c.y_m);
         target_sent_tick_[b] = tick;
         ++counters_.targets_corrected;
     }
@@ -285,20 +288,21 @@ void MonitorNode::publish_members() {
         const monitor::MemberReport mr = engine_.members(f, member_values_, monitor::kMaxSlots);
         if (!mr.available || mr.count == 0) continue;
         monitor::SlotIndex first = member_cursor_[f] < mr.count ? member_cursor_[f] : 0;
-        if (first > 63) first = 0;  // the field's range: members beyond 63 are not published
+        if (first > can::MonMembers::kFirstMemberMax) first = 0;  // members beyond the field's range are not published
         can::MonMembers m;
         m.first_member = first;
         m.exact = mr.exact ? 1u : 0u;  // 2-bit field, 0..1
         float v[3] = {0.0f, 0.0f, 0.0f};
         std::uint8_t n = 0;
         for (; n < 3 && first + n < mr.count && first + n < monitor::kMaxSlots; ++n) {
-            v[n] = clamp(member_values_[first + n].lo, kMemberLowM, kMemberHighM);
+            v[n] = nan_as_zero(member_values_[first + n].lo);
         }
         m.count = n;
         m.value0_m = v[0];
         m.value1_m = v[1];
         m.value2_m = v[2];
-        member_cursor_[f] = static_cast<monitor::SlotIndex>(first + n < mr.count && first + n <= 63 ? first + n : 0);
+        member_cursor_[f] = static_cast<monitor::SlotIndex>(
+            first + n < mr.count && first + n <= can::MonMembers::kFirstMemberMax ? first + n : 0);
         send(m, members_tx_[f], f);
     }
 }

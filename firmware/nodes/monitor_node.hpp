@@ -39,6 +39,7 @@
 #include "guidance/advice_policy.hpp"
 #include "guidance/target_check.hpp"
 #include "nodes/frame_tx.hpp"
+#include "nodes/handoff_target.hpp"
 #include "nodes/sync_gate.hpp"
 
 namespace fleet::nodes {
@@ -122,7 +123,7 @@ public:
     bool advice_formula_ok() const { return advice_formula_ < engine_.formula_count(); }
     std::uint8_t advice_formula() const { return advice_formula_; }
     const guidance::Advice& advice(std::uint8_t ugv) const { return policy_[ugv < kUgvs ? ugv : 0].last(); }
-    bool target_corrected(std::uint8_t ugv) const { return ugv < kUgvs && corrected_[ugv]; }
+    bool target_corrected(std::uint8_t ugv) const { return ugv < kUgvs && targets_[ugv].corrected; }
 
 private:
     void on_sync(const can::SimSync& sync);
@@ -170,10 +171,7 @@ private:
     std::uint32_t states_tick_ = 0;
 
     static constexpr std::uint8_t kUgvs = can::UgvState::kInstances;
-    bool has_target_[kUgvs] = {};
-    float target_x_[kUgvs] = {}, target_y_[kUgvs] = {};          ///< what phi4 is judged against
-    float original_x_[kUgvs] = {}, original_y_[kUgvs] = {};      ///< the handoff's x*
-    bool corrected_[kUgvs] = {};
+    HandoffTarget targets_[kUgvs];  ///< x* per UGV: what phi4 is judged against
     std::uint32_t target_sent_tick_[kUgvs] = {};
     std::uint8_t last_reason_[kUgvs] = {};
     guidance::AdvicePolicy policy_[kUgvs];

@@ -25,17 +25,17 @@ public:
     /// so a stale SYNC leaves the alive-counter state alone.
     core::CodecStatus check(const can::SimSync& s) const {
         const bool advances = !seen_ || (s.tick > last_tick_ && s.tick - last_tick_ <= kMaxTickJump);
-        const bool end_ok = s.phase != 2 || s.tick >= end_tick_;
+        const bool end_ok = s.phase != can::code(can::Phase::Ended) || s.tick >= end_tick_;
         // After the end only a repeated end (a newer tick, phase 2) passes: the time master
         // repeats it for nodes that lost it; nothing can restart the mission.
-        const bool after_end_ok = !ended_ || s.phase == 2;
+        const bool after_end_ok = !ended_ || s.phase == can::code(can::Phase::Ended);
         return advances && end_ok && after_end_ok ? core::CodecStatus::Ok : core::CodecStatus::Stale;
     }
     /// Takes a SYNC that passed check() as the current tick.
     void take(const can::SimSync& s) {
         seen_ = true;
         last_tick_ = s.tick;
-        ended_ = s.phase == 2;
+        ended_ = s.phase == can::code(can::Phase::Ended);
     }
     /// check() + take(); a stale s is counted against `id` in rejects.
     bool accept(const can::SimSync& s, core::RejectCounters& rejects, std::uint32_t id) {
@@ -46,10 +46,12 @@ public:
     /// The inbox path every node uses: decode, E2E, freshness, then the tick is taken.
     template <class SyncInbox>
     bool offer(SyncInbox& inbox, const hal::CanFrame& f, core::RejectCounters& rejects) {
-        if (inbox.offer(f, rejects, [this](const can::SimSync& s) { return check(s); }) != core::CodecStatus::Ok) {
+        std::uint8_t instance = 0;
+        if (inbox.offer(f, rejects, instance, [this](const can::SimSync& s) { return check(s); }) !=
+            core::CodecStatus::Ok) {
             return false;
         }
-        take(inbox.latest(0));
+        take(inbox.latest(instance));
         return true;
     }
     bool ended() const { return ended_; }

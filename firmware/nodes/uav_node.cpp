@@ -43,57 +43,48 @@ UavNode<N>::UavNode(const UavNodeConfig& config, hal::CanPort& port, const hal::
 
 template <int N>
 void UavNode<N>::acceptance_filters(std::uint8_t uav_index, hal::CanFilter* out) {
-    constexpr std::uint32_t kFamily = 0x7E0u;  // a 32-ID family block
-    constexpr std::uint32_t kExact = 0x7FFu;
-    out[0] = {can::SimSync::kBaseId, kExact, false};
-    out[1] = {can::UavState::kBaseId, kFamily, false};
-    out[2] = {can::SimSignalSense::kBaseId + uav_index, kExact, false};
-    out[3] = {can::SimObstacleSense::kBaseId + uav_index, kExact, false};
-    out[4] = {can::SimObstacleMotion::kBaseId + uav_index, kExact, false};
-    out[5] = {can::UavSignalDet::kBaseId, kFamily, false};
-    out[6] = {can::UavObstacleDet::kBaseId, kFamily, false};
-    out[7] = {can::UavObstacleMotion::kBaseId, kFamily, false};
+    // The SIM's sensing frames for this UAV only; every UAV's detections (the DBC's receivers).
+    route_filters(can::kUavReceives, can::kUavReceivesCount, uav_index, out);
 }
 
 template <int N>
 void UavNode<N>::on_frame(const hal::CanFrame& f) {
     const std::uint8_t self = config_.uav_index;
-    const auto instance_of = [&f](std::uint32_t base) { return static_cast<std::uint8_t>(f.id - base); };
     if (sync_in_.owns(f)) {
         if (sync_gate_.offer(sync_in_, f, rejects_)) on_sync(sync_in_.latest(0));
     } else if (states_in_.owns(f)) {
         states_in_.offer(f, rejects_);
     } else if (signal_sense_in_.owns(f)) {
-        const std::uint8_t i = instance_of(can::SimSignalSense::kBaseId);
-        if (signal_sense_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (signal_sense_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         if (i != self) { ++counters_.foreign_frames; return; }
         const can::SimSignalSense& m = signal_sense_in_.latest(i);
         learn_signal(m.signal_index, m.pos_x_m, m.pos_y_m, m.sigma_m, true);
     } else if (obstacle_sense_in_.owns(f)) {
-        const std::uint8_t i = instance_of(can::SimObstacleSense::kBaseId);
-        if (obstacle_sense_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (obstacle_sense_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         if (i != self) { ++counters_.foreign_frames; return; }
         const can::SimObstacleSense& m = obstacle_sense_in_.latest(i);
         learn_obstacle(m.obstacle_index, m.pos_x_m, m.pos_y_m, m.radius_m, true);
     } else if (obstacle_motion_in_.owns(f)) {
-        const std::uint8_t i = instance_of(can::SimObstacleMotion::kBaseId);
-        if (obstacle_motion_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (obstacle_motion_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         if (i != self) { ++counters_.foreign_frames; return; }
         const can::SimObstacleMotion& m = obstacle_motion_in_.latest(i);
         obstacles_.set_velocity(m.obstacle_index, m.vel_x_mps, m.vel_y_mps);
     } else if (signal_det_in_.owns(f)) {
-        const std::uint8_t i = instance_of(can::UavSignalDet::kBaseId);
-        if (signal_det_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (signal_det_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UavSignalDet& m = signal_det_in_.latest(i);
         learn_signal(m.signal_index, m.pos_x_m, m.pos_y_m, m.sigma_m, false);
     } else if (obstacle_det_in_.owns(f)) {
-        const std::uint8_t i = instance_of(can::UavObstacleDet::kBaseId);
-        if (obstacle_det_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (obstacle_det_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UavObstacleDet& m = obstacle_det_in_.latest(i);
         learn_obstacle(m.obstacle_index, m.pos_x_m, m.pos_y_m, m.radius_m, false);
     } else if (obstacle_motion_det_in_.owns(f)) {
-        const std::uint8_t i = instance_of(can::UavObstacleMotion::kBaseId);
-        if (obstacle_motion_det_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (obstacle_motion_det_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UavObstacleMotion& m = obstacle_motion_det_in_.latest(i);
         obstacles_.set_velocity(m.obstacle_index, m.vel_x_mps, m.vel_y_mps);
     } else {
@@ -107,10 +98,10 @@ void UavNode<N>::on_sync(const can::SimSync& sync) {
     tick_ = sync.tick;
     tick_period_s_ = static_cast<float>(sync.tick_period_ms) * 1e-3f;
     have_command_ = false;
-    if (sync.phase == 0) {
+    if (sync.phase == can::code(can::Phase::Coverage)) {
         have_command_ = states_in_.has(config_.uav_index);
         coverage_step(sync);
-    } else if (sync.phase == 1) {
+    } else if (sync.phase == can::code(can::Phase::Planning)) {
         if (!handed_off_) {
             send_handoff(sync);
         } else {
@@ -247,10 +238,12 @@ void UavNode<N>::send_detections() {
 template <int N>
 void UavNode<N>::send_status() {
     can::UavStatus s;
-    s.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, 65535u));
-    s.step_time_max_us = static_cast<std::uint16_t>(core::saturate(step_stats_.max_ns() / hal::kNsPerUs, 65535u));
-    s.overruns = static_cast<std::uint8_t>(core::saturate(step_stats_.overruns(), 255u));
-    s.rx_rejected = static_cast<std::uint8_t>(core::saturate(rejects_.total(), 255u));
+    using Status = can::UavStatus;
+    s.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, Status::kStepTimeMax));
+    s.step_time_max_us =
+        static_cast<std::uint16_t>(core::saturate(step_stats_.max_ns() / hal::kNsPerUs, Status::kStepTimeMaxMax));
+    s.overruns = static_cast<std::uint8_t>(core::saturate(step_stats_.overruns(), Status::kOverrunsMax));
+    s.rx_rejected = static_cast<std::uint8_t>(core::saturate(rejects_.total(), Status::kRxRejectedMax));
     send(s, status_tx_);
 }
 

@@ -27,6 +27,7 @@
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 #include "nodes/frame_tx.hpp"
+#include "nodes/route_filters.hpp"
 #include "nodes/sync_gate.hpp"
 #include "nodes/obstacle_book.hpp"
 
@@ -54,7 +55,7 @@ class UavNode {
 public:
     static constexpr std::uint8_t kMaxDetectionsPerTick = 2;
     static constexpr std::uint32_t kHandoffRepeatTicks = 10;  ///< UAV_Handoff's 1 s (DBC)
-    static constexpr std::size_t kFilterCount = 8;
+    static constexpr std::size_t kFilterCount = can::kUavReceivesCount;
 
     /// The port must outlive the node; cpu_clock times the steps (not simulated time).
     UavNode(const UavNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock);

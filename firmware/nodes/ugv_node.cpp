@@ -4,6 +4,19 @@ namespace fleet::nodes {
 
 using core::CodecStatus;
 
+namespace {
+// UGV_Status.QpStatus: the solver's outcome; a QP that refused its input did not run.
+can::QpStatus qp_status_code(planner::qp::QpStatus s) {
+    switch (s) {
+        case planner::qp::QpStatus::Optimal: return can::QpStatus::Optimal;
+        case planner::qp::QpStatus::Infeasible: return can::QpStatus::Infeasible;
+        case planner::qp::QpStatus::IterationLimit: return can::QpStatus::IterationLimit;
+        case planner::qp::QpStatus::InvalidInput: return can::QpStatus::NotRun;
+    }
+    return can::QpStatus::NotRun;
+}
+}  // namespace
+
 UgvNode::UgvNode(const UgvNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock)
     : config_(config), port_(port), cpu_clock_(cpu_clock), planner_(config.planner),
       sync_gate_(config.mission.end_tick) {
@@ -17,16 +30,8 @@ UgvNode::UgvNode(const UgvNodeConfig& config, hal::CanPort& port, const hal::Clo
 
 void UgvNode::acceptance_filters(std::uint8_t ugv_index, hal::CanFilter* out) {
     // Handoffs name their UGV in the payload: every UAV's is heard. Advice and targets have
-    // one ID per UGV: only this one's.
-    constexpr std::uint32_t kFamily = 0x7E0u;
-    constexpr std::uint32_t kExact = 0x7FFu;
-    out[0] = {can::SimSync::kBaseId, kExact, false};
-    out[1] = {can::UgvState::kBaseId, kFamily, false};
-    out[2] = {can::UavHandoff::kBaseId, kFamily, false};
-    out[3] = {can::UavObstacleDet::kBaseId, kFamily, false};
-    out[4] = {can::UavObstacleMotion::kBaseId, kFamily, false};
-    out[5] = {can::MonAdvice::kBaseId + ugv_index, kExact, false};
-    out[6] = {can::MonTarget::kBaseId + ugv_index, kExact, false};
+    // one ID per UGV: only this one's (the DBC's receivers, fleet_can/routes.hpp).
+    route_filters(can::kUgvReceives, can::kUgvReceivesCount, ugv_index, out);
 }
 
 void UgvNode::on_frame(const hal::CanFrame& f) {
@@ -36,37 +41,32 @@ void UgvNode::on_frame(const hal::CanFrame& f) {
     } else if (states_in_.owns(f)) {
         states_in_.offer(f, rejects_);
     } else if (handoff_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UavHandoff::kBaseId);
-        if (handoff_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        std::uint8_t i = 0;
+        if (handoff_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UavHandoff& h = handoff_in_.latest(i);
-        if (h.ugv_index != self) return;
-        // The UAV repeats its handoff: the same x* again keeps a correction already adopted.
-        if (has_target_ && h.target_x_m == handoff_x_m_ && h.target_y_m == handoff_y_m_) return;
-        has_target_ = true;
-        handoff_x_m_ = target_x_m_ = h.target_x_m;
-        handoff_y_m_ = target_y_m_ = h.target_y_m;
+        if (h.ugv_index == self) target_.take_handoff(h.target_x_m, h.target_y_m);
     } else if (obstacle_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UavObstacleDet::kBaseId);
-        if (obstacle_in_.offer(f, rejects_) != CodecStatus::Ok || !planning_) return;
+        std::uint8_t i = 0;
+        if (obstacle_in_.offer(f, rejects_, i) != CodecStatus::Ok || !planning_) return;
         const can::UavObstacleDet& o = obstacle_in_.latest(i);
         if (obstacles_.observe(o.obstacle_index, o.pos_x_m, o.pos_y_m, o.radius_m, tick_) == ObstacleBook::Update::Full) {
             ++counters_.obstacles_rejected;
         }
     } else if (motion_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UavObstacleMotion::kBaseId);
-        if (motion_in_.offer(f, rejects_) != CodecStatus::Ok || !planning_) return;
+        std::uint8_t i = 0;
+        if (motion_in_.offer(f, rejects_, i) != CodecStatus::Ok || !planning_) return;
         const can::UavObstacleMotion& m = motion_in_.latest(i);
         obstacles_.set_velocity(m.obstacle_index, m.vel_x_mps, m.vel_y_mps);
     } else if (advice_in_.owns(f)) {
-        if (f.id != can::MonAdvice::kBaseId + self) {
+        if (f.id != can::MonAdvice::kBaseId + self) {  // not offered: another UGV's sequence
             ++counters_.frames_for_others;
             return;
         }
         if (advice_in_.offer(f, rejects_) != CodecStatus::Ok) return;
         const can::MonAdvice& a = advice_in_.latest(self);
-        const bool clear = a.level == 0;
+        const bool clear = a.level == can::code(can::AdviceLevel::Clear);
         margin_add_m_ = clear ? 0.0f : a.margin_add_m;
-        gamma_scale_ = clear || a.gamma_scale <= 0.0f ? 1.0f : a.gamma_scale;
+        gamma_scale_ = clear || a.gamma_scale <= 0.0f ? can::MonAdvice::kGammaScaleNone : a.gamma_scale;
         advice_age_ = 0;
     } else if (target_in_.owns(f)) {
         if (f.id != can::MonTarget::kBaseId + self) {
@@ -94,12 +94,11 @@ bool UgvNode::clear_of_obstacles(float x_m, float y_m) const {
 
 void UgvNode::on_target(const can::MonTarget& t) {
     // Only a correction of a target this UGV has, and never one inside a known obstacle's margin.
-    if (!has_target_ || !clear_of_obstacles(t.target_x_m, t.target_y_m)) {
+    if (!target_.has || !clear_of_obstacles(t.target_x_m, t.target_y_m)) {
         ++counters_.targets_refused;
         return;
     }
-    target_x_m_ = t.target_x_m;
-    target_y_m_ = t.target_y_m;
+    target_.correct(t.target_x_m, t.target_y_m);
     ++counters_.targets_adopted;
 }
 
@@ -108,14 +107,15 @@ void UgvNode::on_sync(const can::SimSync& sync) {
     tick_ = sync.tick;
     // Advice is a cyclic frame: without a fresh one the UGV falls back to its own barrier.
     if (advice_age_ < 255) ++advice_age_;
-    if (advice_age_ > kAdviceHoldTicks && (margin_add_m_ != 0.0f || gamma_scale_ != 1.0f)) {
+    if (advice_age_ > kAdviceHoldTicks && (margin_add_m_ != 0.0f || gamma_scale_ != can::MonAdvice::kGammaScaleNone)) {
         margin_add_m_ = 0.0f;
-        gamma_scale_ = 1.0f;
+        gamma_scale_ = can::MonAdvice::kGammaScaleNone;
         ++counters_.advice_expired;
     }
     tick_period_s_ = static_cast<float>(sync.tick_period_ms) * 1e-3f;
-    if (sync.phase >= 1) planning_ = true;
-    if (sync.phase == 1) {
+    const bool planning_tick = sync.phase == can::code(can::Phase::Planning);
+    if (sync.phase >= can::code(can::Phase::Planning)) planning_ = true;
+    if (planning_tick) {
         plan(sync);
     } else {
         // Before t_c: wait at the base; after t_f: stopped.
@@ -128,18 +128,20 @@ void UgvNode::on_sync(const can::SimSync& sync) {
     step_stats_.record(start, end, start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
 
     can::UgvStatus st;
-    st.slack = last_output_.slack > 4.095f ? 4.095f : last_output_.slack;
-    st.active_rows = static_cast<std::uint8_t>(core::saturate(last_output_.active_rows, 31u));
-    st.qp_iterations = static_cast<std::uint8_t>(core::saturate(last_output_.qp_iterations, 63u));
-    st.qp_status = sync.phase == 1 ? static_cast<std::uint8_t>(last_output_.qp_status) : 3u;  // 3: not run
+    st.slack = last_output_.slack;  // saturated at the field's top by the encoder
+    st.active_rows = static_cast<std::uint8_t>(core::saturate(last_output_.active_rows, can::UgvStatus::kActiveRowsMax));
+    st.qp_iterations =
+        static_cast<std::uint8_t>(core::saturate(last_output_.qp_iterations, can::UgvStatus::kQpIterationsMax));
+    st.qp_status = can::code(planning_tick ? qp_status_code(last_output_.qp_status) : can::QpStatus::NotRun);
     std::uint8_t flags = 0;
-    if (last_output_.flags & planner::kFlagTargetReached) flags |= 1u;
-    if (last_output_.flags & planner::kFlagStoppedAtBoundary) flags |= 2u;
-    if (last_output_.flags & planner::kFlagAdvised) flags |= 4u;
+    if (last_output_.flags & planner::kFlagTargetReached) flags |= can::UgvStatus::kFlagsTargetReached;
+    if (last_output_.flags & planner::kFlagStoppedAtBoundary) flags |= can::UgvStatus::kFlagsStoppedAtBoundary;
+    if (last_output_.flags & planner::kFlagAdvised) flags |= can::UgvStatus::kFlagsAdvised;
     st.flags = flags;
-    st.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, 65535u));
+    st.step_time_us = static_cast<std::uint16_t>(
+        core::saturate(step_stats_.last_ns() / hal::kNsPerUs, can::UgvStatus::kStepTimeMax));
     send(st, status_tx_);
-    if (sync.phase <= 1) {
+    if (sync.phase <= can::code(can::Phase::Planning)) {
         // The setpoint is the tick's last frame: once the time master has it, the status is
         // on the bus too (lockstep, docs/design.md §6).
         can::UgvSetpoint sp;
@@ -175,9 +177,9 @@ void UgvNode::plan(const can::SimSync& sync) {
     planner::PlannerInput in;
     in.x_m = own.pos_x_m;
     in.y_m = own.pos_y_m;
-    in.has_target = has_target_;
-    in.target_x_m = target_x_m_;
-    in.target_y_m = target_y_m_;
+    in.has_target = target_.has;
+    in.target_x_m = target_.x_m;
+    in.target_y_m = target_.y_m;
     in.obstacles = obstacle_now_;
     in.obstacle_count = obstacles_.count();
     in.peers = peers_;

@@ -21,7 +21,9 @@
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 #include "nodes/frame_tx.hpp"
+#include "nodes/handoff_target.hpp"
 #include "nodes/obstacle_book.hpp"
+#include "nodes/route_filters.hpp"
 #include "nodes/sync_gate.hpp"
 #include "planner/ugv_planner.hpp"
 
@@ -47,7 +49,7 @@ struct UgvNodeCounters {
 
 class UgvNode {
 public:
-    static constexpr std::size_t kFilterCount = 7;
+    static constexpr std::size_t kFilterCount = can::kUgvReceivesCount;
     static constexpr std::uint8_t kAdviceHoldTicks = 5;
 
     UgvNode(const UgvNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock);
@@ -66,9 +68,9 @@ public:
     const TxCounters& tx_counters() const { return tx_; }
     const planner::PlannerOutput& last_output() const { return last_output_; }
     const ObstacleBook& obstacles() const { return obstacles_; }
-    bool has_target() const { return has_target_; }
-    float target_x_m() const { return target_x_m_; }
-    float target_y_m() const { return target_y_m_; }
+    bool has_target() const { return target_.has; }
+    float target_x_m() const { return target_.x_m; }
+    float target_y_m() const { return target_.y_m; }
     float margin_add_m() const { return margin_add_m_; }
     float gamma_scale() const { return gamma_scale_; }
 
@@ -105,11 +107,7 @@ private:
     planner::PlannerOutput last_output_;
 
     bool planning_ = false;  ///< a planning-phase SYNC has been seen: obstacle frames are the handoff list
-    bool has_target_ = false;
-    float target_x_m_ = 0.0f;
-    float target_y_m_ = 0.0f;
-    float handoff_x_m_ = 0.0f;  ///< the handoff's x* (target_ may be its correction)
-    float handoff_y_m_ = 0.0f;
+    HandoffTarget target_;  ///< x* from the handoff, or the monitor's correction of it
     float margin_add_m_ = 0.0f;
     float gamma_scale_ = 1.0f;
     std::uint8_t advice_age_ = 0;  ///< ticks since the last accepted advice

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "fleet_can/codecs.hpp"
+#include "fleet_can/routes.hpp"
 #include "fleet_can/secoc_plan.hpp"
 #include "hal/linux/socketcan_port.hpp"
 
@@ -32,7 +33,7 @@ inline std::uint32_t wake_id(std::uint32_t id, bool secoc) {
 /// A node (vehicle or monitor): wakes on SIM_Sync only (its authenticator with SecOC on).
 inline void batch_as_node(hal::lnx::SocketCanPort& port, bool secoc = false) {
     if (!can_batching_enabled()) return;
-    const hal::CanFilter sync{wake_id(can::SimSync::kBaseId, secoc), 0x7FFu, false};
+    const hal::CanFilter sync{wake_id(can::SimSync::kBaseId, secoc), can::kExactIdMask, false};
     port.set_wake_filters(&sync, 1);
     port.set_tx_batching(true);
 }
@@ -40,10 +41,11 @@ inline void batch_as_node(hal::lnx::SocketCanPort& port, bool secoc = false) {
 /// The time master: wakes on the frames outputs_complete() waits for.
 inline void batch_as_time_master(hal::lnx::SocketCanPort& port, bool secoc = false) {
     if (!can_batching_enabled()) return;
-    constexpr std::uint32_t kFamily = 0x7E0u;  // a 32-ID family block (authenticators too)
-    const hal::CanFilter answers[] = {{wake_id(can::UavSetpoint::kBaseId, secoc), kFamily, false},
-                                      {wake_id(can::UgvSetpoint::kBaseId, secoc), kFamily, false},
-                                      {can::MonStatus::kBaseId, 0x7FFu, false}};
+    // A family's block of IDs; its authenticators' block has the same mask (their offset is a
+    // multiple of the family stride).
+    const hal::CanFilter answers[] = {{wake_id(can::UavSetpoint::kBaseId, secoc), can::UavSetpoint::kFamilyMask, false},
+                                      {wake_id(can::UgvSetpoint::kBaseId, secoc), can::UgvSetpoint::kFamilyMask, false},
+                                      {can::MonStatus::kBaseId, can::MonStatus::kFamilyMask, false}};
     port.set_wake_filters(answers, 3);
     port.set_tx_batching(true);
 }

@@ -22,11 +22,7 @@ SimCore::SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* trac
       ugv_answered_(static_cast<std::size_t>(scenario.ugvs), -1),
       uav_missed_(static_cast<std::size_t>(scenario.uavs), 0),
       ugv_missed_(static_cast<std::size_t>(scenario.ugvs), 0),
-      ugv_has_target_(static_cast<std::size_t>(scenario.ugvs), false),
-      ugv_target_x_(static_cast<std::size_t>(scenario.ugvs), 0.0),
-      ugv_target_y_(static_cast<std::size_t>(scenario.ugvs), 0.0),
-      ugv_handoff_x_(static_cast<std::size_t>(scenario.ugvs), 0.0),
-      ugv_handoff_y_(static_cast<std::size_t>(scenario.ugvs), 0.0) {
+      ugv_targets_(static_cast<std::size_t>(scenario.ugvs)) {
     // Frames from vehicles the mission does not have are forged (UnknownSender, counted).
     const auto uavs = static_cast<std::uint8_t>(scenario.uavs), ugvs = static_cast<std::uint8_t>(scenario.ugvs);
     uav_setpoint_in_.limit_instances(uavs);
@@ -38,20 +34,18 @@ SimCore::SimCore(const Scenario& scenario, hal::CanPort& port, TraceWriter* trac
 }
 
 std::uint8_t SimCore::phase(int tick) const {
-    if (tick < scenario_.ticks_to_tc()) return 0;
-    if (tick <= scenario_.ticks_to_tf()) return 1;
-    return 2;
+    if (tick < scenario_.ticks_to_tc()) return can::code(can::Phase::Coverage);
+    if (tick <= scenario_.ticks_to_tf()) return can::code(can::Phase::Planning);
+    return can::code(can::Phase::Ended);
 }
 
 template <class Msg>
 void SimCore::send(Msg& msg, std::uint8_t instance, core::AliveCounterTx& counter) {
-    msg.alive_counter = counter.peek();
     hal::CanFrame f;
-    if (can::encode(msg, instance, f) != CodecStatus::Ok || port_.send(f) != hal::CanStatus::Ok) {
+    if (!nodes::send_frame(port_, msg, instance, counter, tx_, f)) {
         ++counters_.send_failures;
         return;
     }
-    counter.advance();
     ++counters_.frames_sent;
     if (bus_log_ != nullptr) bus_log_->record(now_ns_, f);
 }
@@ -60,7 +54,7 @@ void SimCore::send_inputs(int tick) {
     current_tick_ = tick;
     now_ns_ = static_cast<hal::TimeNs>(tick) * static_cast<hal::TimeNs>(scenario_.tick_period_ms) * hal::kNsPerMs;
     const auto echo = static_cast<std::uint8_t>(tick & 0xFF);
-    if (phase(tick) == 1) world_.sample_true_clearance();  // the state this tick's frames report
+    if (phase(tick) == can::code(can::Phase::Planning)) world_.sample_true_clearance();  // the state this tick's frames report
     // The nodes see the sensors' reports; the traces keep the true positions.
     for (int i = 0; i < scenario_.uavs; ++i) {
         can::UavState s;
@@ -76,7 +70,7 @@ void SimCore::send_inputs(int tick) {
         s.tick_echo = echo;
         send(s, static_cast<std::uint8_t>(i), ugv_state_tx_[static_cast<std::size_t>(i)]);
     }
-    if (phase(tick) != 0) return;  // sensing is the coverage phase's
+    if (phase(tick) != can::code(can::Phase::Coverage)) return;  // sensing is the coverage phase's
     sightings_.clear();
     world_.sense(tick, kObstacleRefreshTicks, sightings_);
     for (const Sighting& s : sightings_) {
@@ -125,29 +119,22 @@ void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
             ++counters_.late_frames;
         }
     };
+    std::uint8_t i = 0;
     if (uav_setpoint_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UavSetpoint::kBaseId);
-        if (uav_setpoint_in_.offer(f, rejects_) == CodecStatus::Ok && i < scenario_.uavs) {
+        if (uav_setpoint_in_.offer(f, rejects_, i) == CodecStatus::Ok && i < scenario_.uavs) {
             echo_ok(uav_setpoint_in_.latest(i).tick_echo, uav_answered_, i);
         }
     } else if (ugv_setpoint_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UgvSetpoint::kBaseId);
-        if (ugv_setpoint_in_.offer(f, rejects_) == CodecStatus::Ok && i < scenario_.ugvs) {
+        if (ugv_setpoint_in_.offer(f, rejects_, i) == CodecStatus::Ok && i < scenario_.ugvs) {
             echo_ok(ugv_setpoint_in_.latest(i).tick_echo, ugv_answered_, i);
         }
     } else if (centroid_in_.owns(f)) {
         centroid_in_.offer(f, rejects_);
     } else if (handoff_in_.owns(f)) {
-        const auto i = static_cast<std::uint8_t>(f.id - can::UavHandoff::kBaseId);
-        if (handoff_in_.offer(f, rejects_) != CodecStatus::Ok) return;
+        if (handoff_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UavHandoff& h = handoff_in_.latest(i);
-        const bool repeated = h.ugv_index < scenario_.ugvs && ugv_has_target_[h.ugv_index] &&
-                              h.target_x_m == ugv_handoff_x_[h.ugv_index] && h.target_y_m == ugv_handoff_y_[h.ugv_index];
-        if (h.ugv_index < scenario_.ugvs && !repeated) {  // a repeated handoff keeps a correction
-            ugv_has_target_[h.ugv_index] = true;
-            ugv_handoff_x_[h.ugv_index] = ugv_target_x_[h.ugv_index] = h.target_x_m;
-            ugv_handoff_y_[h.ugv_index] = ugv_target_y_[h.ugv_index] = h.target_y_m;
-        }
+        // A repeated handoff keeps a correction.
+        if (h.ugv_index < scenario_.ugvs) ugv_targets_[h.ugv_index].take_handoff(h.target_x_m, h.target_y_m);
     } else if (ugv_status_in_.owns(f)) {
         ugv_status_in_.offer(f, rejects_);
     } else if (MonitorTrace::owns(f) || target_in_.owns(f)) {
@@ -160,19 +147,18 @@ void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
 
 void SimCore::record_monitor_frame(const hal::CanFrame& f) {
     if (target_in_.owns(f)) {
-        const std::uint32_t b = f.id - can::MonTarget::kBaseId;
-        if (target_in_.offer(f, rejects_) != CodecStatus::Ok || b >= ugv_target_x_.size()) return;
-        const can::MonTarget& m = target_in_.latest(static_cast<std::uint8_t>(b));
+        std::uint8_t b = 0;
+        if (target_in_.offer(f, rejects_, b) != CodecStatus::Ok || b >= ugv_targets_.size()) return;
+        const can::MonTarget& m = target_in_.latest(b);
+        nodes::HandoffTarget& target = ugv_targets_[b];
         // The monitor repeats a correction once per second: only a new target is a correction.
-        if (m.target_x_m == ugv_target_x_[b] && m.target_y_m == ugv_target_y_[b]) return;
+        if (m.target_x_m == target.x_m && m.target_y_m == target.y_m) return;
         ++counters_.target_corrections;
-        static const char* const kReason[] = {"none", "inside_obstacle", "inside_margin", "moving_track"};
-        if (traces_ != nullptr) {
-            traces_->correction(time_s(current_tick_), static_cast<int>(b), ugv_handoff_x_[b], ugv_handoff_y_[b],
-                                m.target_x_m, m.target_y_m, kReason[m.reason & 3u]);
+        if (traces_ != nullptr) {  // the decoder admits the DBC's reasons only
+            traces_->correction(time_s(current_tick_), static_cast<int>(b), target.handoff_x_m, target.handoff_y_m,
+                                m.target_x_m, m.target_y_m, can::value_name(static_cast<can::TargetReason>(m.reason)));
         }
-        ugv_target_x_[b] = m.target_x_m;
-        ugv_target_y_[b] = m.target_y_m;
+        target.correct(m.target_x_m, m.target_y_m);
         return;
     }
     // The monitor runs one tick behind: after SYNC(k) it reports sample k - 1.
@@ -185,7 +171,7 @@ void SimCore::report_interrupted() { monitor_trace_.report_interrupted(); }
 
 bool SimCore::outputs_complete(int tick) const {
     if (monitor_present_ && !monitor_lost() && monitor_answered_ != tick) return false;
-    if (phase(tick) == 2) return true;
+    if (phase(tick) == can::code(can::Phase::Ended)) return true;
     for (int i = 0; i < scenario_.uavs; ++i) {
         if (!uav_lost(i) && uav_answered_[static_cast<std::size_t>(i)] != tick) return false;
     }
@@ -197,7 +183,7 @@ bool SimCore::outputs_complete(int tick) const {
 
 void SimCore::finish_tick(int tick) {
     const double t = time_s(tick);
-    const bool expect = phase(tick) != 2;
+    const bool expect = phase(tick) != can::code(can::Phase::Ended);
     const auto settle = [&](std::vector<int>& answered, std::vector<int>& missed, std::size_t i) {
         const bool ok = answered[i] == tick;
         if (ok) {
@@ -231,7 +217,7 @@ void SimCore::finish_tick(int tick) {
             world_.command_uav(i, 0.0, 0.0);  // no command this tick: stop
         }
         counters_.dead_nodes += uav_lost(i) ? 1u : 0u;
-        if (traces_ != nullptr && phase(tick) == 0) {
+        if (traces_ != nullptr && phase(tick) == can::code(can::Phase::Coverage)) {
             const Body& b = world_.uavs()[k];
             const can::UavCentroid& c = centroid_in_.latest(id);
             const bool fresh = centroid_in_.has(id) && c.tick_echo == static_cast<std::uint8_t>(tick & 0xFF);
@@ -248,21 +234,25 @@ void SimCore::finish_tick(int tick) {
             world_.command_ugv(i, 0.0, 0.0);
         }
         counters_.dead_nodes += ugv_lost(i) ? 1u : 0u;
-        if (phase(tick) == 1 && ugv_status_in_.has(id)) {
+        if (phase(tick) == can::code(can::Phase::Planning) && ugv_status_in_.has(id)) {
             counters_.slack_sum += ugv_status_in_.latest(id).slack;
             ++counters_.slack_samples;
         }
         if (traces_ != nullptr && expect) {  // the traces end at t_f
             const Body& b = world_.ugvs()[k];
             const can::UgvStatus& s = ugv_status_in_.latest(id);
-            traces_->ugv(t, i, b.x_m, b.y_m, ugv_has_target_[k], ugv_target_x_[k], ugv_target_y_[k], s.slack,
+            const nodes::HandoffTarget& target = ugv_targets_[k];
+            traces_->ugv(t, i, b.x_m, b.y_m, target.has, target.x_m, target.y_m, s.slack,
                          s.qp_status, s.flags);
         }
     }
     if (tick % 10 == 0) {
         can::SimStatus st;
-        st.missing_frames = static_cast<std::uint16_t>(counters_.missing_frames > 65535 ? 65535 : counters_.missing_frames);
-        st.dead_nodes = static_cast<std::uint8_t>(counters_.dead_nodes > 63 ? 63 : counters_.dead_nodes);
+        constexpr auto kMissingMax = can::SimStatus::kMissingFramesMax;
+        constexpr auto kDeadMax = can::SimStatus::kDeadNodesMax;
+        st.missing_frames = static_cast<std::uint16_t>(counters_.missing_frames > kMissingMax ? kMissingMax
+                                                                                             : counters_.missing_frames);
+        st.dead_nodes = static_cast<std::uint8_t>(counters_.dead_nodes > kDeadMax ? kDeadMax : counters_.dead_nodes);
         send(st, 0, status_tx_);
     }
     world_.advance(scenario_.tick_period_ms / 1000.0);

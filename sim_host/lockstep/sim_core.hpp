@@ -20,6 +20,8 @@
 #include "core/inbox.hpp"
 #include "fleet_can/codecs.hpp"
 #include "hal/can_port.hpp"
+#include "nodes/frame_tx.hpp"
+#include "nodes/handoff_target.hpp"
 #include "scenario/scenario.hpp"
 #include "trace/monitor_trace.hpp"
 #include "trace/trace_writer.hpp"
@@ -114,9 +116,8 @@ private:
 
     std::vector<int> uav_answered_, ugv_answered_;  ///< tick of the last setpoint heard, -1 none
     std::vector<int> uav_missed_, ugv_missed_;      ///< consecutive ticks without a setpoint
-    std::vector<bool> ugv_has_target_;
-    std::vector<double> ugv_target_x_, ugv_target_y_;    ///< what the UGV drives to (handoff or correction)
-    std::vector<double> ugv_handoff_x_, ugv_handoff_y_;  ///< the handoff's original x*
+    std::vector<nodes::HandoffTarget> ugv_targets_;  ///< what each UGV drives to (handoff or correction)
+    nodes::TxCounters tx_;                           ///< the shared send path's (both also in send_failures)
     std::vector<Sighting> sightings_;
     std::vector<std::string> formula_names_;
     bool monitor_present_ = false;

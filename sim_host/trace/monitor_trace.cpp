@@ -9,17 +9,20 @@ namespace fleet::sim {
 using core::CodecStatus;
 
 const char* verdict_name(std::uint8_t v) {
-    switch (v) {
-        case 1: return "satisfied";
-        case 2: return "violated";
-        case 3: return "unknown";
-        default: return "open";
-    }
+    // The decoders admit the DBC's codes only (0..3).
+    return v <= can::code(can::Verdict::Unknown) ? can::value_name(static_cast<can::Verdict>(v))
+                                                 : can::value_name(can::Verdict::Open);
 }
 
 double unbounded_m(double v) {
-    if (v <= -499.999) return -INFINITY;
-    if (v >= 499.999) return INFINITY;
+    // The field's ends stand for -inf / +inf (MON_Robustness and MON_Verdict share the range);
+    // decoded ends carry float rounding, so within one step of the end counts as the end.
+    using R = can::MonRobustness;
+    static_assert(R::kRobLowerUnboundedBelow == can::MonVerdict::kRobustnessUnboundedBelow &&
+                      R::kRobUpperUnboundedAbove == can::MonVerdict::kRobustnessUnboundedAbove,
+                  "MON_Robustness and MON_Verdict have one robustness range");
+    if (v <= static_cast<double>(R::kRobLowerUnboundedBelow) + static_cast<double>(R::kRobLowerStep)) return -INFINITY;
+    if (v >= static_cast<double>(R::kRobUpperUnboundedAbove) - static_cast<double>(R::kRobUpperStep)) return INFINITY;
     return v;
 }
 
@@ -49,39 +52,42 @@ bool MonitorTrace::kept(const std::string& formula) const {
 
 void MonitorTrace::on_frame(const hal::CanFrame& f, double sample_t) {
     if (robustness_in_.owns(f)) {
-        const std::uint32_t k = f.id - can::MonRobustness::kBaseId;
-        if (robustness_in_.offer(f, rejects_) != CodecStatus::Ok || !kept(name(k))) return;
-        const can::MonRobustness& m = robustness_in_.latest(static_cast<std::uint8_t>(k));
+        std::uint8_t k = 0;
+        if (robustness_in_.offer(f, rejects_, k) != CodecStatus::Ok || !kept(name(k))) return;
+        const can::MonRobustness& m = robustness_in_.latest(k);
         traces_->robustness(sample_t, name(k), -1, unbounded_m(m.rob_lower_m), unbounded_m(m.rob_upper_m),
                             verdict_name(m.verdict));
     } else if (members_in_.owns(f)) {
-        const std::uint32_t k = f.id - can::MonMembers::kBaseId;
-        if (members_in_.offer(f, rejects_) != CodecStatus::Ok || !kept(name(k))) return;
+        std::uint8_t k = 0;
+        if (members_in_.offer(f, rejects_, k) != CodecStatus::Ok || !kept(name(k))) return;
         // The advice formula's members come every tick in MON_Advice: not twice.
         if (name(k) == advice_formula_) return;
-        const can::MonMembers& m = members_in_.latest(static_cast<std::uint8_t>(k));
+        const can::MonMembers& m = members_in_.latest(k);
         const float values[3] = {m.value0_m, m.value1_m, m.value2_m};
+        // The field's lowest value stands for -inf (within half a step: decoded with float rounding).
+        constexpr float kUnboundedBelow = can::MonMembers::kValue0UnboundedBelow + 0.5f * can::MonMembers::kValue0Step;
         for (std::uint8_t j = 0; j < m.count && j < 3; ++j) {
-            const double lo = values[j] <= -163.83f ? -INFINITY : values[j];
+            const double lo = values[j] <= kUnboundedBelow ? -INFINITY : values[j];
             traces_->robustness(sample_t, name(k), m.first_member + j, lo, m.exact ? lo : INFINITY, "open");
         }
     } else if (advice_in_.owns(f)) {
-        const std::uint32_t b = f.id - can::MonAdvice::kBaseId;
-        if (advice_in_.offer(f, rejects_) != CodecStatus::Ok || !kept(advice_formula_)) return;
-        const can::MonAdvice& m = advice_in_.latest(static_cast<std::uint8_t>(b));
+        std::uint8_t b = 0;
+        if (advice_in_.offer(f, rejects_, b) != CodecStatus::Ok || !kept(advice_formula_)) return;
+        const can::MonAdvice& m = advice_in_.latest(b);
         traces_->robustness(sample_t, advice_formula_.c_str(), static_cast<int>(b), m.rho_m, m.rho_m, "open");
     } else if (verdict_in_.owns(f)) {
         // A formula the spec does not have is forged: refused before it touches the sequence.
         const auto known = [this](const can::MonVerdict& v) {
             return v.formula < names_.size() ? CodecStatus::Ok : CodecStatus::UnknownSender;
         };
-        if (verdict_in_.offer(f, rejects_, known) != CodecStatus::Ok) return;
+        std::uint8_t instance = 0;
+        if (verdict_in_.offer(f, rejects_, instance, known) != CodecStatus::Ok) return;
         const can::MonVerdict& m = verdict_in_.latest(0);
         if (m.formula >= reported_.size() || reported_[m.formula]) return;  // a repeated verdict
         reported_[m.formula] = true;
         if (!kept(name(m.formula))) return;
         traces_->report(name(m.formula), unbounded_m(m.robustness_m), verdict_name(m.verdict),
-                        m.agent == 63 ? -1 : m.agent, m.decided_at_s);
+                        m.agent == can::MonVerdict::kAgentAggregate ? -1 : m.agent, m.decided_at_s);
     }
 }
 

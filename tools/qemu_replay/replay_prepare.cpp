@@ -20,6 +20,7 @@
 #include "apps/node_params.hpp"
 #include "candump/candump_format.hpp"
 #include "file_stream.hpp"
+#include "fleet_can/routes.hpp"
 #include "monitor/spec_parser.hpp"
 #include "replay/replay_config.hpp"
 #include "scenario/mission_spec.hpp"
@@ -48,25 +49,23 @@ bool write_text(const std::string& path, const std::string& text) {
     return static_cast<bool>(out);
 }
 
-/// Identifiers the node transmits (from its send paths in firmware/nodes/*.cpp).
+/// Identifiers the node transmits: its role's sender list, generated from the DBC's transmitters.
 std::set<std::uint32_t> own_ids(replay::Role role, std::uint8_t i) {
-    using namespace fleet::can;
-    switch (role) {
-        case replay::Role::Uav:
-            return {UavSetpoint::kBaseId + i,  UavCentroid::kBaseId + i,        UavSignalDet::kBaseId + i,
-                    UavObstacleDet::kBaseId + i, UavObstacleMotion::kBaseId + i, UavHandoff::kBaseId + i,
-                    UavStatus::kBaseId + i};
-        case replay::Role::Ugv: return {UgvSetpoint::kBaseId + i, UgvStatus::kBaseId + i};
-        case replay::Role::Monitor: {
-            std::set<std::uint32_t> ids = {MonVerdict::kBaseId, MonStatus::kBaseId};
-            for (std::uint32_t k = 0; k < MonAdvice::kInstances; ++k) ids.insert(MonAdvice::kBaseId + k);
-            for (std::uint32_t k = 0; k < MonTarget::kInstances; ++k) ids.insert(MonTarget::kBaseId + k);
-            for (std::uint32_t k = 0; k < MonRobustness::kInstances; ++k) ids.insert(MonRobustness::kBaseId + k);
-            for (std::uint32_t k = 0; k < MonMembers::kInstances; ++k) ids.insert(MonMembers::kBaseId + k);
-            return ids;
+    const can::Route* routes = role == replay::Role::Uav   ? can::kUavSends
+                               : role == replay::Role::Ugv ? can::kUgvSends
+                                                           : can::kMonitorSends;
+    const std::uint8_t count = role == replay::Role::Uav   ? can::kUavSendsCount
+                               : role == replay::Role::Ugv ? can::kUgvSendsCount
+                                                           : can::kMonitorSendsCount;
+    std::set<std::uint32_t> ids;
+    for (std::uint8_t r = 0; r < count; ++r) {
+        if (routes[r].own_instance) {
+            ids.insert(routes[r].base_id + i);
+        } else {
+            for (std::uint32_t k = 0; k < routes[r].instances; ++k) ids.insert(routes[r].base_id + k);
         }
     }
-    return {};
+    return ids;
 }
 }  // namespace
 
