@@ -115,6 +115,7 @@ class SignalLayout:
     offset: float
     minimum: float
     maximum: float
+    values: tuple = ()  # ((raw, name), ...): the signal's DBC value table (VAL_)
 
     def decode(self, payload_int):
         raw = (payload_int >> self.start_bit) & ((1 << self.length) - 1)
@@ -176,7 +177,8 @@ def load_dbc(path=DEFAULT_DBC, cache=True):
         try:
             rows = json.loads(_cache_file(raw).read_text())
             return {m["can_id"]: MessageLayout(m["name"], m["can_id"], m["dlc"], m["family"], m["instance"],
-                                               tuple(SignalLayout(*s) for s in m["signals"])) for m in rows}
+                                               tuple(SignalLayout(*s[:-1], tuple(tuple(p) for p in s[-1]))
+                                                     for s in m["signals"])) for m in rows}
         except (OSError, ValueError, KeyError, TypeError):
             pass  # no cache yet (or unreadable): read the DBC
     out = _load_dbc_with_canmatrix(path)
@@ -211,12 +213,37 @@ def _load_dbc_with_canmatrix(path):
             if not s.is_little_endian:
                 raise ValueError(f"{path}: {f.name}.{s.name} is big-endian; the fleet's frames are little-endian")
             sigs.append(SignalLayout(s.name, int(s.start_bit), int(s.size), bool(s.is_signed), float(s.factor),
-                                     float(s.offset), float(s.min), float(s.max)))
+                                     float(s.offset), float(s.min), float(s.max),
+                                     tuple(sorted((int(k), str(v)) for k, v in (s.values or {}).items()))))
         can_id = f.arbitration_id.id
         out[can_id] = MessageLayout(f.name, can_id, int(f.size), family, instance, tuple(sigs))
     if not out:
         raise ValueError(f"{path}: no messages (not a DBC?)")
     return out
+
+
+def signal_layout(messages, family, signal):
+    """The SignalLayout of family.signal (every instance of a family has the same)."""
+    for m in messages.values():
+        if m.family == family:
+            for s in m.signals:
+                if s.name == signal:
+                    return s
+    raise KeyError(f"{family}.{signal}: no such signal in the DBC")
+
+
+def value_table(messages, family, signal):
+    """{raw: name} of a signal's DBC value table (VAL_): what its codes and special values mean."""
+    return dict(signal_layout(messages, family, signal).values)
+
+
+def named_value(messages, family, signal, name):
+    """The physical value the DBC's value table names `name` (e.g. MON_Verdict.Agent "aggregate")."""
+    s = signal_layout(messages, family, signal)
+    for raw, n in s.values:
+        if n == name:
+            return raw * s.factor + s.offset
+    raise KeyError(f"{family}.{signal}: no value named {name} in the DBC")
 
 
 @dataclass

@@ -33,11 +33,9 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from fleet_bus import EXIT_BUS_UNREACHABLE, BusUnreachable, FleetBus  # noqa: E402
+from fleet_bus import EXIT_BUS_UNREACHABLE, BusUnreachable, FleetBus, named_value  # noqa: E402
 
 PLANNER_DEFAULTS = {"kappa_f": 2.0, "gamma": 1.0, "margin_m": 0.0, "max_speed_mps": 2.0, "max_accel_mps2": 2.0}
-FLAG_TARGET_REACHED = 1
-QP_NOT_RUN = 3
 MAX_TICK_JUMP = 50  # SyncGate::kMaxTickJump
 
 
@@ -89,6 +87,9 @@ def _scale_into_box(vx, vy, limit):
 class UgvNode:
     def __init__(self, bus, scenario, index):
         self.bus, self.index = bus, index
+        # UGV_Status codes from the DBC's value tables: no QP here, so its status is "not run".
+        self.flag_target_reached = int(named_value(bus.messages, "UGV_Status", "Flags", "target_reached"))
+        self.qp_not_run = int(named_value(bus.messages, "UGV_Status", "QpStatus", "not_run"))
         period_ms = scenario.get("tick_period_ms", 100)
         self.period_s = period_ms / 1000.0
         self.end_tick = int(scenario.get("t_f_s", 200) * 1000.0 / period_ms + 0.5) + 1
@@ -163,14 +164,14 @@ class UgvNode:
                 self.stale_states += 1
             ux, uy = self.ctrl.step(x, y, self.target[0], self.target[1], self.obstacles_at(tick))
             if math.hypot(x - self.target[0], y - self.target[1]) <= self.ctrl.epsilon_m:
-                flags |= FLAG_TARGET_REACHED
+                flags |= self.flag_target_reached
         else:
             self.ctrl.stop()  # before t_c (and without a target): wait at the base
         self.steps += 1
         step_us = min((time.process_time_ns() - start) // 1000, 65535)
         active = self.ctrl.active_rows if phase == 1 else 0
         self.bus.send("UGV_Status", self.index, Slack=0.0, ActiveRows=min(active, 31), QpIterations=0,
-                      QpStatus=QP_NOT_RUN, Flags=flags, StepTime=step_us)
+                      QpStatus=self.qp_not_run, Flags=flags, StepTime=step_us)
         if phase <= 1:  # the setpoint is the tick's last frame (lockstep)
             self.bus.send("UGV_Setpoint", self.index, VelX=ux, VelY=uy, TickEcho=tick & 0xFF)
         else:

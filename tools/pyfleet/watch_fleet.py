@@ -24,10 +24,9 @@ from collections import defaultdict
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from fleet_bus import EXIT_BUS_UNREACHABLE, ROOT, BusUnreachable, FleetBus  # noqa: E402
+from fleet_bus import (EXIT_BUS_UNREACHABLE, ROOT, BusUnreachable, FleetBus, named_value,  # noqa: E402
+                       signal_layout, value_table)
 
-PHASES = ("coverage", "planning", "ended")
-VERDICTS = ("open", "satisfied", "violated", "unknown")
 FAMILIES = ["SIM_Sync", "UAV_State", "UGV_State", "MON_Robustness", "MON_Verdict"]
 
 
@@ -40,19 +39,19 @@ def formula_names(spec_path):
     return re.findall(r"^\s*formula\s+(\w+)\s*=", text, re.M)
 
 
-def unbounded(v):
-    if v <= -499.999:
-        return -math.inf
-    if v >= 499.999:
-        return math.inf
-    return v
-
-
 class MissionView:
-    """What the listener knows of the mission, updated frame by frame."""
+    """What the listener knows of the mission, updated frame by frame. The codes' meanings come
+    from the DBC's value tables (messages: fleet_bus.load_dbc())."""
 
-    def __init__(self, names):
+    def __init__(self, names, messages):
         self.names = names
+        self.phases = value_table(messages, "SIM_Sync", "Phase")
+        self.verdict_names = value_table(messages, "MON_Robustness", "Verdict")
+        self.aggregate = named_value(messages, "MON_Verdict", "Agent", "aggregate")
+        # The robustness field's ends stand for -inf / +inf (within a step: float rounding).
+        step = signal_layout(messages, "MON_Robustness", "RobLower").factor
+        self.below = named_value(messages, "MON_Robustness", "RobLower", "unbounded_below") + step
+        self.above = named_value(messages, "MON_Robustness", "RobUpper", "unbounded_above") - step
         self.tick, self.period_s, self.phase = -1, 0.1, 0
         self.syncs = 0
         self.ended = False
@@ -66,6 +65,16 @@ class MissionView:
     def name(self, k):
         return self.names[k] if k < len(self.names) else f"formula{k}"
 
+    def unbounded(self, v):
+        if v <= self.below:
+            return -math.inf
+        if v >= self.above:
+            return math.inf
+        return v
+
+    def verdict(self, code):
+        return self.verdict_names.get(int(code), "open")
+
     def time_s(self):
         return max(self.tick, 0) * self.period_s
 
@@ -75,29 +84,29 @@ class MissionView:
             self.tick, self.phase = int(s["Tick"]), int(s["Phase"])
             self.period_s = s["TickPeriod"] / 1000.0
             self.syncs += 1
-            self.ended = self.ended or self.phase == 2
+            self.ended = self.ended or self.phases.get(self.phase) == "ended"
         elif f.family == "UAV_State":
             self.uav[f.instance] = (s["PosX"], s["PosY"])
         elif f.family == "UGV_State":
             self.ugv[f.instance] = (s["PosX"], s["PosY"])
-            if self.phase >= 1:
+            if self.phases.get(self.phase) in ("planning", "ended"):
                 self.ugv_paths[f.instance].append((s["PosX"], s["PosY"]))
         elif f.family == "MON_Robustness":
             t = max(self.tick - 1, 0) * self.period_s  # the monitor reports sample k - 1 after SYNC k
-            lo, up = unbounded(s["RobLower"]), unbounded(s["RobUpper"])
-            self.robustness[f.instance] = (t, lo, up, VERDICTS[int(s["Verdict"]) & 3])
+            lo, up = self.unbounded(s["RobLower"]), self.unbounded(s["RobUpper"])
+            self.robustness[f.instance] = (t, lo, up, self.verdict(s["Verdict"]))
             self.robustness_frames[f.instance] += 1
             self.series[f.instance].append((t, lo, up))
         elif f.family == "MON_Verdict":
             k = int(s["Formula"])
-            self.verdicts[k] = {"formula": self.name(k), "robustness_m": unbounded(s["Robustness"]),
-                                "verdict": VERDICTS[int(s["Verdict"]) & 3],
-                                "agent": None if int(s["Agent"]) == 63 else int(s["Agent"]),
+            self.verdicts[k] = {"formula": self.name(k), "robustness_m": self.unbounded(s["Robustness"]),
+                                "verdict": self.verdict(s["Verdict"]),
+                                "agent": None if s["Agent"] == self.aggregate else int(s["Agent"]),
                                 "decided_at_s": s["DecidedAt"]}
 
     def robustness_line(self):
         parts = [f"{self.name(k)} [{lo:.3g}, {up:.3g}] {v}" for k, (_, lo, up, v) in sorted(self.robustness.items())]
-        return f"t = {self.time_s():6.1f} s {PHASES[min(self.phase, 2)]:8s} | " + (" | ".join(parts) or "no robustness yet")
+        return f"t = {self.time_s():6.1f} s {self.phases.get(self.phase, '?'):8s} | " + (" | ".join(parts) or "no robustness yet")
 
     def ugv_line(self):
         return "    UGV " + "  ".join(f"{i}:({x:.2f}, {y:.2f})" for i, (x, y) in sorted(self.ugv.items()))
@@ -150,13 +159,13 @@ def main():
     ap.add_argument("--start-timeout-s", type=float, default=600.0, help="wall time to wait for the first frame")
     ap.add_argument("--linger-s", type=float, default=3.0, help="after the end: wait this long for the verdicts")
     a = ap.parse_args()
-    view = MissionView(formula_names(a.spec))
     try:
         # A passive listener may fall behind: a gap in the alive counter counts lost frames.
         bus = FleetBus.open(a.iface, families=FAMILIES, max_counter_delta=15, receive_buffer_bytes=32 << 20)
     except BusUnreachable as e:
         print(f"watch_fleet.py: {e}", file=sys.stderr)
         return EXIT_BUS_UNREACHABLE
+    view = MissionView(formula_names(a.spec), bus.messages)
     if a.ready_file:
         Path(a.ready_file).touch()
     print(f"watch_fleet.py: listening on {a.iface} ({len(view.names)} formulas in {a.spec})", flush=True)
