@@ -62,7 +62,7 @@ public:
 
     /// Solves p into out. Warm-starts from the previous solve's active set when
     /// `warm_start` and that set is still valid for p (same rows count); cold otherwise.
-    /// Cost: O(N^3) factorisation + O(iterations * (N^2 + M N)).
+    /// Cost: O(N^3) factorisation + O(iterations * (N^2 + rows N)), rows = p.rows (not M).
     QpStatus solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, bool warm_start = true);
 
     /// Forgets the warm-start set.

@@ -12,8 +12,10 @@
 // r = R^{-1} d1 the matching change of the active multipliers.
 //
 // Speed: every small loop runs over all N slots (unrolled), with R's unused columns, rinv and
-// lam kept at zero past q so the extra slots contribute exact zeros; row loops run over all
-// M rows straight from A's column-major storage, rows past p.rows closed by an infinite gate.
+// lam kept at zero past q so the extra slots contribute exact zeros; row loops run over the
+// p.rows rows in use straight from A's column-major storage (rows past p.rows are never read:
+// a problem sized for peer rows it does not have pays nothing for them, which matters on a
+// core without SIMD, where a loop's cost is its trip count).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -78,9 +80,9 @@ struct DenseQp<N, M>::Work {
     int act[kN] = {};      ///< active rows, in the order of R's columns
     int q = 0;
     std::uint32_t mask = 0;
-    float sc[kMs];         ///< 1 / |a_i|_1; 0 for a zero row
+    float sc[kMs];         ///< 1 / |a_i|_1; 0 for a zero row (rows 0 .. p.rows-1 only)
     float tb[kMs];         ///< kFeasTol |bh_i|
-    float tg[kMs];         ///< tb, or +inf for a row that may not be added (active, past p.rows)
+    float tg[kMs];         ///< tb, or +inf for an active row (may not be added again); rows past p.rows unused
 
     /// d = J^T ah_row.
     FLEET_QP_INLINE void project(const QpProblem<N, M>& p, int row, float* d) const {
@@ -129,14 +131,14 @@ struct DenseQp<N, M>::Work {
         }
     }
 
-    /// Scaled slacks of all M rows at x.
+    /// Scaled slacks of the p.rows rows at x.
     FLEET_QP_INLINE void slacks(const QpProblem<N, M>& p, float* s) const {
         float xk[kN];
         FLEET_QP_UNROLL for (int k = 0; k < N; ++k) xk[k] = x[k];
-        for (int i = 0; i < M; ++i) s[i] = -p.b(i);
+        for (int i = 0; i < p.rows; ++i) s[i] = -p.b(i);
         FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
-            for (int i = 0; i < M; ++i) s[i] += p.A(i, k) * xk[k];
-        for (int i = 0; i < M; ++i) s[i] *= sc[i];
+            for (int i = 0; i < p.rows; ++i) s[i] += p.A(i, k) * xk[k];
+        for (int i = 0; i < p.rows; ++i) s[i] *= sc[i];
     }
 
     /// One step of iterative refinement of the KKT system of the active set, residuals from
@@ -308,22 +310,21 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
     Work w;
     // Row scales and tolerances; finiteness of A and b on the way (v - v is 0 for finite v,
     // NaN for NaN and inf). A zero row is satisfied (b <= 0) or contradicts itself (b > 0).
-    // Branch-free loops over all M rows so that they vectorise.
+    // Branch-free loops over the rows in use so that they vectorise.
     float n1[kMs], inv[kMs];
-    for (int i = 0; i < M; ++i) n1[i] = 0.0f;
+    for (int i = 0; i < rows; ++i) n1[i] = 0.0f;
     FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
-        for (int i = 0; i < M; ++i) n1[i] += abs_f(p.A(i, k));
-    for (int i = 0; i < M; ++i) inv[i] = 1.0f / n1[i];
+        for (int i = 0; i < rows; ++i) n1[i] += abs_f(p.A(i, k));
+    for (int i = 0; i < rows; ++i) inv[i] = 1.0f / n1[i];
     int bad = 0;  // bit 0: NaN or inf in a used row; bit 1: a zero row with b > 0
-    for (int i = 0; i < M; ++i) {
+    for (int i = 0; i < rows; ++i) {
         const float bi = p.b(i);
         const int zero = !(n1[i] >= std::numeric_limits<float>::min());
-        const int used = i < rows;
         const int non_finite = !((n1[i] - n1[i]) + (bi - bi) == 0.0f);
-        bad |= (used & non_finite) | ((used & zero & (bi > 0.0f)) << 1);
+        bad |= non_finite | ((zero & (bi > 0.0f)) << 1);
         w.sc[i] = zero ? 0.0f : inv[i];
         w.tb[i] = detail::kFeasTol * abs_f(bi) * w.sc[i];
-        w.tg[i] = used ? w.tb[i] : kInf;
+        w.tg[i] = w.tb[i];
     }
     // Unconstrained minimum u0 = -H^{-1} f.
     float u0[kN];
@@ -400,7 +401,7 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
             const float tol_x = detail::kFeasTol * xscale;
             int pick = -1;
             float best = 0.0f;
-            for (int i = 0; i < M; ++i) {
+            for (int i = 0; i < rows; ++i) {
                 const float v = s[i] + tol_x + w.tg[i];  // < 0: violated (never for NaN)
                 if (v < best) best = v, pick = i;
             }
@@ -427,9 +428,9 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
                     FLEET_QP_UNROLL for (int i = 0; i < N; ++i) z[i] += dc * w.J[c][i];
                 }
                 float ds[kMs];
-                for (int i = 0; i < M; ++i) ds[i] = 0.0f;
+                for (int i = 0; i < rows; ++i) ds[i] = 0.0f;
                 FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
-                    for (int i = 0; i < M; ++i) ds[i] += p.A(i, k) * z[k];
+                    for (int i = 0; i < rows; ++i) ds[i] += p.A(i, k) * z[k];
                 w.back_solve(d, r);
                 const bool dependent = !(d2 > detail::kDepTol2 * dd);  // also a zero row
                 // Partial step t1 = min lam_j / r_j over r_j > 0 (compared without dividing): the
@@ -452,7 +453,7 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
                 const float t = full ? -s_pick / d2 : lam_l / r_l;
                 if (!dependent) {
                     FLEET_QP_UNROLL for (int i = 0; i < N; ++i) w.x[i] += t * z[i];
-                    for (int i = 0; i < M; ++i) s[i] += t * (ds[i] * w.sc[i]);
+                    for (int i = 0; i < rows; ++i) s[i] += t * (ds[i] * w.sc[i]);
                     s_pick += t * d2;
                 }
                 FLEET_QP_UNROLL for (int j = 0; j < N; ++j) w.lam[j] = detail::pos_part(w.lam[j] - t * r[j]);
