@@ -4,6 +4,10 @@ namespace fleet::nodes {
 
 using core::CodecStatus;
 
+// Every other UGV the CAN plan has IDs for is a peer of the planner's inter-UGV rows.
+static_assert(planner::UgvPlanner::peer_capacity_ok(can::UgvState::kInstances),
+              "the CAN plan's UGV family exceeds the planner's peer capacity (planner::kMaxPeers)");
+
 UgvNode::UgvNode(const UgvNodeConfig& config, hal::CanPort& port, const hal::Clock& cpu_clock)
     : config_(config), port_(port), cpu_clock_(cpu_clock), planner_(config.planner),
       sync_gate_(config.mission.end_tick) {
@@ -168,7 +172,7 @@ void UgvNode::plan(const can::SimSync& sync) {
         s.vel_y_mps = o.vel_y_mps;
     }
     std::uint8_t n_peers = 0;
-    for (std::uint8_t j = 0; j < can::UgvState::kInstances; ++j) {
+    for (std::uint8_t j = 0; config_.planner.inter_ugv && j < can::UgvState::kInstances; ++j) {  // only rows read them
         if (j == self || !states_in_.has(j)) continue;
         peers_[n_peers++] = planner::PeerState{j, states_in_.latest(j).pos_x_m, states_in_.latest(j).pos_y_m};
     }
@@ -186,6 +190,7 @@ void UgvNode::plan(const can::SimSync& sync) {
     in.gamma_scale = gamma_scale_;
     last_output_ = planner_.step(in);
     if (last_output_.flags & planner::kFlagQpFallback) ++counters_.qp_fallbacks;
+    counters_.peers_over_capacity += last_output_.peers_over_capacity;
 }
 
 

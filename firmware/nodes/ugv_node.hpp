@@ -43,6 +43,7 @@ struct UgvNodeCounters {
     std::uint32_t targets_adopted = 0;     ///< corrected targets taken from MON_Target
     std::uint32_t targets_refused = 0;     ///< MON_Target inside an obstacle's margin or before the handoff
     std::uint32_t frames_for_others = 0;   ///< advice/target frames for another UGV (no filter in front)
+    std::uint32_t peers_over_capacity = 0; ///< peers the planner could not search (beyond planner::kMaxPeers)
 };
 
 class UgvNode {

@@ -54,18 +54,37 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
         brake(out);
         return out;
     }
-    const bool target_ok = in.has_target && position_ok(in.target_x_m, in.target_y_m);
-    if (!target_ok) out.flags |= kFlagNoTarget;
-    const bool advised = in.margin_add_m > 0.0f || in.gamma_scale < 1.0f;
-    if (advised) out.flags |= kFlagAdvised;
-    const float gamma_scale = (std::isfinite(in.gamma_scale) && in.gamma_scale > 0.0f && in.gamma_scale < 1.0f)
-                                  ? in.gamma_scale : 1.0f;
+    const StepInputs s = read_inputs(in, out);
+    const std::uint8_t n_obs = inflate_obstacles(in, s, out);
+    nominal_input(in, s, out);
+    out.barrier = composite_barrier(in.x_m, in.y_m, obstacles_, n_obs, 0.0f, params_.eta);  // margins folded in
+    steer_nominal(s, out);
+    int r = build_rows(s, out);
+    if (params_.inter_ugv) r = add_peer_rows(in, r, out);
+    if (out.rejected_inputs != 0) out.flags |= kFlagInputRejected;
+    problem_.rows = r;
+    out.rows = static_cast<std::uint8_t>(r);
+    solve(out, s);
+    return out;
+}
+
+UgvPlanner::StepInputs UgvPlanner::read_inputs(const PlannerInput& in, PlannerOutput& out) const {
+    StepInputs s;
+    s.target_ok = in.has_target && position_ok(in.target_x_m, in.target_y_m);
+    if (!s.target_ok) out.flags |= kFlagNoTarget;
+    s.advised = in.margin_add_m > 0.0f || in.gamma_scale < 1.0f;
+    if (s.advised) out.flags |= kFlagAdvised;
+    s.gamma_scale = (std::isfinite(in.gamma_scale) && in.gamma_scale > 0.0f && in.gamma_scale < 1.0f)
+                        ? in.gamma_scale : 1.0f;
     // b_l of (17) keeps the slack's intrusion bound (baseline); the monitor's advice adds to it.
     // The bound is the unadvised gain's: a gain change must not step the margin (the advice's
     // own margin, ramped, covers the larger intrusion of a smaller gain).
-    const float margin = slack_intrusion_m(params_, 1.0f) + params_.margin_m +
-                         (std::isfinite(in.margin_add_m) && in.margin_add_m > 0.0f ? in.margin_add_m : 0.0f);
+    s.margin_m = slack_intrusion_m(params_, 1.0f) + params_.margin_m +
+                 (std::isfinite(in.margin_add_m) && in.margin_add_m > 0.0f ? in.margin_add_m : 0.0f);
+    return s;
+}
 
+std::uint8_t UgvPlanner::inflate_obstacles(const PlannerInput& in, const StepInputs& s, PlannerOutput& out) {
     // Obstacles: drop invalid ones (counted), keep at most kMaxObstacles.
     std::uint8_t n_obs = 0;
     for (std::uint8_t l = 0; l < in.obstacle_count; ++l) {
@@ -76,13 +95,13 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
             ++out.rejected_inputs;
             continue;
         }
-        // The margin is folded into the radius, shrunk where it would swallow the target:
-        // a target the UAVs placed near an obstacle stays reachable (x* keeps eps/2 of
+        // The margin is folded into the radius of b_l (17), shrunk where it would swallow the
+        // target: a target the UAVs placed near an obstacle stays reachable (x* keeps eps/2 of
         // barrier), while the obstacle itself (r_o) is never given up.
-        float m = margin;
-        if (target_ok) {
+        float m = s.margin_m;
+        if (s.target_ok) {
             const float clearance = length(in.target_x_m - o.x_m, in.target_y_m - o.y_m) - o.radius_m;
-            if (params_.reach_target_in_obstacle && clearance <= margin) {
+            if (params_.reach_target_in_obstacle && clearance <= s.margin_m) {
                 out.flags |= kFlagTargetInObstacle;  // `reach`: this obstacle gets no barrier
                 continue;
             }
@@ -97,10 +116,13 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
         inflated.radius_m = o.radius_m + m;
         obstacles_[n_obs++] = inflated;
     }
+    return n_obs;
+}
 
-    // Nominal input: descent of the attractive potential towards x*, saturated (docs/design.md §4).
+void UgvPlanner::nominal_input(const PlannerInput& in, const StepInputs& s, PlannerOutput& out) const {
+    // Descent of the attractive potential towards x* (13)-(15), saturated (docs/design.md §4).
     float ux_nom = 0.0f, uy_nom = 0.0f;
-    if (target_ok) {
+    if (s.target_ok) {
         ux_nom = -params_.kappa_f * (in.x_m - in.target_x_m);
         uy_nom = -params_.kappa_f * (in.y_m - in.target_y_m);
         const float n = std::sqrt(ux_nom * ux_nom + uy_nom * uy_nom);
@@ -112,25 +134,31 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
             out.flags |= kFlagTargetReached;
         }
     }
+    out.nominal_x_mps = ux_nom;
+    out.nominal_y_mps = uy_nom;
+}
+
+void UgvPlanner::steer_nominal(const StepInputs& s, PlannerOutput& out) const {
     // Deadlock breaking: a CBF stops a UGV that drives straight at an obstacle's centre
-    // (u_nom anti-parallel to grad b, the only symmetric equilibrium). Near the barrier and
-    // head-on, the nominal input gets a tangential part, always passing the same way round.
+    // (u_nom anti-parallel to grad b of (19), the only symmetric equilibrium). Near the barrier
+    // and head-on, the nominal input gets a tangential part, always passing the same way round.
     // Not when the target lies inside an obstacle: there the UGV is to stop at the boundary.
-    out.barrier = composite_barrier(in.x_m, in.y_m, obstacles_, n_obs, 0.0f, params_.eta);  // margins folded in
+    float ux_nom = out.nominal_x_mps, uy_nom = out.nominal_y_mps;
+    const BarrierValue& bv = out.barrier;
     const float u_norm = std::sqrt(ux_nom * ux_nom + uy_nom * uy_nom);
-    if (out.barrier.valid && out.barrier.b < kDeadlockRangeM && u_norm > 0.0f && !(out.flags & kFlagTargetInObstacle)) {
-        const float g = std::sqrt(out.barrier.grad_x * out.barrier.grad_x + out.barrier.grad_y * out.barrier.grad_y);
-        const float cos_a = g > 0.0f ? (ux_nom * out.barrier.grad_x + uy_nom * out.barrier.grad_y) / (u_norm * g) : 0.0f;
+    if (bv.valid && bv.b < kDeadlockRangeM && u_norm > 0.0f && !(out.flags & kFlagTargetInObstacle)) {
+        const float g = std::sqrt(bv.grad_x * bv.grad_x + bv.grad_y * bv.grad_y);
+        const float cos_a = g > 0.0f ? (ux_nom * bv.grad_x + uy_nom * bv.grad_y) / (u_norm * g) : 0.0f;
         if (cos_a < -kHeadOnCos) {
-            const float tx = -out.barrier.grad_y / g, ty = out.barrier.grad_x / g;  // grad rotated +90 degrees
+            const float tx = -bv.grad_y / g, ty = bv.grad_x / g;  // grad rotated +90 degrees
             ux_nom += 0.5f * u_norm * tx;
             uy_nom += 0.5f * u_norm * ty;
-        } else if (advised && cos_a < 0.0f && g > 0.0f) {
+        } else if (s.advised && cos_a < 0.0f && g > 0.0f) {
             // Advised (the monitor saw this UGV's phi3 robustness run low): steer along the
             // barrier's level set instead of into it, at the same speed - the proactive
             // trajectory adjustment of Table 2, which leaves the CBF row nothing to relax.
-            const float inward = (ux_nom * out.barrier.grad_x + uy_nom * out.barrier.grad_y) / (g * g);
-            float vx = ux_nom - inward * out.barrier.grad_x, vy = uy_nom - inward * out.barrier.grad_y;
+            const float inward = (ux_nom * bv.grad_x + uy_nom * bv.grad_y) / (g * g);
+            float vx = ux_nom - inward * bv.grad_x, vy = uy_nom - inward * bv.grad_y;
             const float v = std::sqrt(vx * vx + vy * vy);
             if (v > 0.0f) {
                 ux_nom = vx * (u_norm / v);
@@ -140,80 +168,98 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
     }
     out.nominal_x_mps = ux_nom;
     out.nominal_y_mps = uy_nom;
-    problem_.f(0) = -2.0f * ux_nom;
-    problem_.f(1) = -2.0f * uy_nom;
-    problem_.f(2) = 0.0f;
+}
 
+void UgvPlanner::set_row(int r, float a0, float a1, float a2, float bound) {
+    problem_.A(r, 0) = a0;
+    problem_.A(r, 1) = a1;
+    problem_.A(r, 2) = a2;
+    problem_.b(r) = bound;
+}
+
+int UgvPlanner::build_rows(const StepInputs& s, const PlannerOutput& out) {
+    // Objective |u - u_nom|^2 + kappa delta^2 (21): f = (-2 u_nom, 0), H fixed at construction.
+    problem_.f(0) = -2.0f * out.nominal_x_mps;
+    problem_.f(1) = -2.0f * out.nominal_y_mps;
+    problem_.f(2) = 0.0f;
     // Rows A z >= b.
     int r = 0;
-    const auto row = [this, &r](float a0, float a1, float a2, float bound) {
-        problem_.A(r, 0) = a0;
-        problem_.A(r, 1) = a1;
-        problem_.A(r, 2) = a2;
-        problem_.b(r) = bound;
-        ++r;
-    };
-    if (out.barrier.valid) {  // (20) with slack (22): grad b . u + db/dt >= -gamma b - delta
-        row(out.barrier.grad_x, out.barrier.grad_y, 1.0f,
-            -params_.gamma * gamma_scale * out.barrier.b - out.barrier.db_dt);
+    const BarrierValue& bv = out.barrier;
+    if (bv.valid) {  // (20) with slack (22): grad b . u + db/dt >= -gamma b - delta
+        set_row(r++, bv.grad_x, bv.grad_y, 1.0f, -params_.gamma * s.gamma_scale * bv.b - bv.db_dt);
     }
+    // Velocity and rate boxes (6d), delta >= 0 (22).
     const float vmax = params_.max_speed_mps, dv = params_.max_accel_mps2 * params_.period_s;
-    row(1.0f, 0.0f, 0.0f, -vmax);
-    row(-1.0f, 0.0f, 0.0f, -vmax);
-    row(0.0f, 1.0f, 0.0f, -vmax);
-    row(0.0f, -1.0f, 0.0f, -vmax);
-    row(1.0f, 0.0f, 0.0f, last_vx_ - dv);
-    row(-1.0f, 0.0f, 0.0f, -(last_vx_ + dv));
-    row(0.0f, 1.0f, 0.0f, last_vy_ - dv);
-    row(0.0f, -1.0f, 0.0f, -(last_vy_ + dv));
-    row(0.0f, 0.0f, 1.0f, 0.0f);  // delta >= 0
-    if (params_.inter_ugv) {
-        // Nearest peers within range, each half of h_ij = |x_i - x_j|^2 - d_min^2.
-        bool used[32] = {};
-        for (std::uint8_t k = 0; k < kMaxPeerRows; ++k) {
-            int best = -1;
-            float best_d2 = kPeerRangeM * kPeerRangeM;
-            for (std::uint8_t j = 0; j < in.peer_count && j < 32; ++j) {
-                if (used[j]) continue;
-                if (!position_ok(in.peers[j].x_m, in.peers[j].y_m)) {
-                    used[j] = true;
-                    ++out.rejected_inputs;
-                    continue;
-                }
-                const float px = in.x_m - in.peers[j].x_m, py = in.y_m - in.peers[j].y_m;
-                const float d2 = px * px + py * py;
-                if (d2 <= best_d2) {
-                    best_d2 = d2;
-                    best = j;
-                }
-            }
-            if (best < 0) break;
-            used[best] = true;
-            const float px = in.x_m - in.peers[best].x_m, py = in.y_m - in.peers[best].y_m;
-            const float dmin = params_.min_separation_m;
-            row(2.0f * px, 2.0f * py, 0.0f, -0.5f * params_.inter_ugv_gamma * (best_d2 - dmin * dmin));
-        }
-    }
-    if (out.rejected_inputs != 0) out.flags |= kFlagInputRejected;
-    problem_.rows = r;
-    out.rows = static_cast<std::uint8_t>(r);
+    set_row(r++, 1.0f, 0.0f, 0.0f, -vmax);
+    set_row(r++, -1.0f, 0.0f, 0.0f, -vmax);
+    set_row(r++, 0.0f, 1.0f, 0.0f, -vmax);
+    set_row(r++, 0.0f, -1.0f, 0.0f, -vmax);
+    set_row(r++, 1.0f, 0.0f, 0.0f, last_vx_ - dv);
+    set_row(r++, -1.0f, 0.0f, 0.0f, -(last_vx_ + dv));
+    set_row(r++, 0.0f, 1.0f, 0.0f, last_vy_ - dv);
+    set_row(r++, 0.0f, -1.0f, 0.0f, -(last_vy_ + dv));
+    set_row(r++, 0.0f, 0.0f, 1.0f, 0.0f);
+    return r;
+}
 
+int UgvPlanner::add_peer_rows(const PlannerInput& in, int r, PlannerOutput& out) {
+    // The kMaxPeerRows nearest valid peers within kPeerRangeM, nearest first (of equal
+    // distances the later index first), in one pass: an insertion into a short sorted list.
+    std::uint8_t near[kMaxPeerRows];
+    float near_d2[kMaxPeerRows];
+    std::uint8_t n = 0;
+    const std::uint8_t count = in.peer_count < kMaxPeers ? in.peer_count : kMaxPeers;
+    if (in.peer_count > kMaxPeers) {
+        out.peers_over_capacity = static_cast<std::uint8_t>(in.peer_count - kMaxPeers);
+        out.rejected_inputs = static_cast<std::uint8_t>(out.rejected_inputs + out.peers_over_capacity);
+    }
+    constexpr float kRange2 = kPeerRangeM * kPeerRangeM;
+    for (std::uint8_t j = 0; j < count; ++j) {
+        if (!position_ok(in.peers[j].x_m, in.peers[j].y_m)) {
+            ++out.rejected_inputs;
+            continue;
+        }
+        const float px = in.x_m - in.peers[j].x_m, py = in.y_m - in.peers[j].y_m;
+        const float d2 = px * px + py * py;
+        if (!(d2 <= kRange2)) continue;
+        std::uint8_t pos = n;
+        while (pos > 0 && near_d2[pos - 1] >= d2) --pos;  // before the equal ones: later index first
+        if (pos == kMaxPeerRows) continue;
+        const std::uint8_t last = n < kMaxPeerRows ? n : static_cast<std::uint8_t>(kMaxPeerRows - 1);
+        for (std::uint8_t k = last; k > pos; --k) {
+            near[k] = near[k - 1];
+            near_d2[k] = near_d2[k - 1];
+        }
+        near[pos] = j;
+        near_d2[pos] = d2;
+        if (n < kMaxPeerRows) ++n;
+    }
+    // Each UGV takes half of h_ij = |x_i - x_j|^2 - d_min^2: 2 (x_i - x_j) . u >= -gamma_ij h_ij / 2.
+    const float dmin = params_.min_separation_m;
+    for (std::uint8_t k = 0; k < n; ++k) {
+        const PeerState& p = in.peers[near[k]];
+        const float px = in.x_m - p.x_m, py = in.y_m - p.y_m;
+        set_row(r++, 2.0f * px, 2.0f * py, 0.0f, -0.5f * params_.inter_ugv_gamma * (near_d2[k] - dmin * dmin));
+    }
+    return r;
+}
+
+void UgvPlanner::solve(PlannerOutput& out, const StepInputs& s) {
     out.qp_status = qp_.solve(problem_, solution_);
     out.qp_iterations = solution_.iterations;
     out.active_rows = solution_.active_count;
     if (out.qp_status != qp::QpStatus::Optimal || !finite2(solution_.u(0), solution_.u(1))) {
         out.flags |= kFlagQpFallback;
         brake(out);
-        return out;
+        return;
     }
     last_vx_ = out.vel_x_mps = solution_.u(0);
     last_vy_ = out.vel_y_mps = solution_.u(1);
     out.slack = solution_.u(2) > 0.0f ? solution_.u(2) : 0.0f;
     const bool still = length(out.vel_x_mps, out.vel_y_mps) < kStoppedSpeedMps;
-    if (still && target_ok && !(out.flags & kFlagTargetReached) && (out.flags & kFlagTargetInObstacle)) {
+    if (still && s.target_ok && !(out.flags & kFlagTargetReached) && (out.flags & kFlagTargetInObstacle)) {
         out.flags |= kFlagStoppedAtBoundary;
     }
-    return out;
 }
 
 }  // namespace fleet::planner

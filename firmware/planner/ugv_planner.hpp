@@ -25,6 +25,10 @@ constexpr int kQpVars = 3;
 constexpr int kQpRows = 20;  ///< CBF 1 + velocity box 4 + rate box 4 + delta 1 + peers 8 (+2 spare)
 constexpr std::uint8_t kMaxObstacles = 16;
 constexpr std::uint8_t kMaxPeerRows = 8;
+/// Peers one step considers (PlannerInput::peer_count): a fleet of at most kMaxPeers + 1 UGVs.
+/// A node checks its fleet against it at configuration (peer_capacity_ok()); peers beyond it
+/// in a step are not searched, and counted (PlannerOutput::peers_over_capacity).
+constexpr std::uint8_t kMaxPeers = 32;
 constexpr float kPeerRangeM = 10.0f;  ///< peers farther than this get no row
 constexpr float kStoppedSpeedMps = 0.05f;
 
@@ -70,7 +74,8 @@ struct PlannerOutput {
     std::uint8_t qp_iterations = 0;
     std::uint8_t active_rows = 0;
     std::uint8_t rows = 0;
-    std::uint8_t rejected_inputs = 0;
+    std::uint8_t rejected_inputs = 0;   ///< obstacles and peers dropped (invalid or over capacity)
+    std::uint8_t peers_over_capacity = 0;  ///< of them: peers beyond kMaxPeers
     std::uint16_t flags = 0;
 };
 
@@ -84,8 +89,26 @@ public:
     void reset();
     const PlannerParams& params() const { return params_; }
     bool params_ok() const { return params_ok_; }
+    /// True when a fleet of `ugvs` vehicles fits the peer capacity (each UGV's peers are the others).
+    static constexpr bool peer_capacity_ok(std::uint32_t ugvs) { return ugvs <= std::uint32_t{kMaxPeers} + 1u; }
 
 private:
+    /// What one step reads from the advice and the target (validated).
+    struct StepInputs {
+        bool target_ok = false;
+        bool advised = false;
+        float gamma_scale = 1.0f;  ///< s_a of the CBF row, (0, 1]
+        float margin_m = 0.0f;     ///< m_0 + margin + m_a (eq. 17)
+    };
+
+    StepInputs read_inputs(const PlannerInput& in, PlannerOutput& out) const;
+    std::uint8_t inflate_obstacles(const PlannerInput& in, const StepInputs& s, PlannerOutput& out);
+    void nominal_input(const PlannerInput& in, const StepInputs& s, PlannerOutput& out) const;
+    void steer_nominal(const StepInputs& s, PlannerOutput& out) const;
+    int build_rows(const StepInputs& s, const PlannerOutput& out);
+    int add_peer_rows(const PlannerInput& in, int r, PlannerOutput& out);
+    void set_row(int r, float a0, float a1, float a2, float bound);
+    void solve(PlannerOutput& out, const StepInputs& s);
     void brake(PlannerOutput& out);
 
     PlannerParams params_;

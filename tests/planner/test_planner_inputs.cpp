@@ -129,6 +129,73 @@ TEST(PlannerInputs, InfeasibleInterUgvRowsFallBackToBraking) {
     if (out.qp_status != qp::QpStatus::Optimal) CHECK(out.flags & kFlagQpFallback);
 }
 
+TEST(PlannerInputs, PeerCapacityIsCheckedAtConfiguration) {
+    CHECK(UgvPlanner::peer_capacity_ok(1));
+    CHECK(UgvPlanner::peer_capacity_ok(std::uint32_t{kMaxPeers} + 1u));   // every other UGV a peer
+    CHECK_FALSE(UgvPlanner::peer_capacity_ok(std::uint32_t{kMaxPeers} + 2u));
+}
+
+TEST(PlannerInputs, PeersBeyondCapacityAreCountedNotSilentlyIgnored) {
+    PlannerParams params;
+    params.inter_ugv = true;
+    UgvPlanner p(params);
+    // kMaxPeers far peers (no row), then 8 more in range that the step may not search.
+    PeerState peers[kMaxPeers + 8];
+    for (int j = 0; j < static_cast<int>(kMaxPeers) + 8; ++j) {
+        const bool beyond = j >= static_cast<int>(kMaxPeers);
+        peers[j] = PeerState{static_cast<std::uint8_t>(j), beyond ? 3.0f : 500.0f, static_cast<float>(j)};
+    }
+    PlannerInput in = toward(0.0f, 0.0f, 30.0f, 40.0f);
+    in.peers = peers;
+    in.peer_count = static_cast<std::uint8_t>(kMaxPeers + 8);
+    const PlannerOutput out = p.step(in);
+    LONGS_EQUAL(8, out.peers_over_capacity);
+    LONGS_EQUAL(8, out.rejected_inputs);
+    CHECK(out.flags & kFlagInputRejected);
+    LONGS_EQUAL(9, out.rows);  // velocity box 4, rate box 4, delta 1: no peer row, no CBF row
+    CHECK(out.qp_status == qp::QpStatus::Optimal);
+}
+
+TEST(PlannerInputs, OnlyTheEightNearestPeersInRangeGetRows) {
+    PlannerParams params;
+    params.inter_ugv = true;
+    UgvPlanner p(params);
+    for (int k = 0; k < 20; ++k) p.step(toward(0.0f, 0.0f, 30.0f, 0.0f));  // at speed along +x
+    // Eight peers 2 m behind (rows that do not bind), the ninth nearest 3 m ahead inside
+    // d_min + what one step covers: with a row it would slow the UGV, without it the UGV
+    // keeps full speed. One invalid peer (counted), three out of range (no row).
+    PeerState peers[13];
+    for (int j = 0; j < 8; ++j) {
+        const float a = 2.2f + 0.25f * static_cast<float>(j);  // behind, spread over the back half
+        peers[j] = PeerState{static_cast<std::uint8_t>(j), 2.0f * std::cos(a), 2.0f * std::sin(a)};
+    }
+    peers[8] = PeerState{8, 3.0f, 0.0f};
+    peers[9] = PeerState{9, kNaN, 0.0f};
+    peers[10] = PeerState{10, 0.0f, 10.5f};
+    peers[11] = PeerState{11, -20.0f, 0.0f};
+    peers[12] = PeerState{12, 7.1f, -7.1f};  // 10.04 m: just out of range
+    PlannerInput in = toward(0.0f, 0.0f, 30.0f, 0.0f);
+    in.peers = peers;
+    in.peer_count = 13;
+    const PlannerOutput out = p.step(in);
+    LONGS_EQUAL(17, out.rows);  // box 4 + rate 4 + delta 1 + 8 peers (no obstacle, no CBF row)
+    LONGS_EQUAL(1, out.rejected_inputs);
+    LONGS_EQUAL(0, out.peers_over_capacity);
+    DOUBLES_EQUAL(params.max_speed_mps, out.vel_x_mps, 1e-4);
+    // A peer that gets its row limits the approach, 2 (x_i - x_j) . u >= -gamma h / 2 (from
+    // rest, where the rate box leaves room for it).
+    UgvPlanner at_rest(params);
+    PeerState close[1] = {{8, 1.2f, 0.0f}};
+    in.peers = close;
+    in.peer_count = 1;
+    const PlannerOutput near = at_rest.step(in);
+    LONGS_EQUAL(10, near.rows);
+    CHECK(near.qp_status == qp::QpStatus::Optimal);
+    const float h = 1.2f * 1.2f - params.min_separation_m * params.min_separation_m;
+    CHECK(near.vel_x_mps <= 0.5f * params.inter_ugv_gamma * h / (2.0f * 1.2f) + 1e-4f);
+    CHECK(near.vel_x_mps > 0.0f);
+}
+
 TEST(PlannerInputs, SteadyStateStepsAllocateNothing) {
     UgvPlanner p(PlannerParams{});
     const ObstacleState obs[3] = {{55.0f, 25.0f, 5.0f, 0.0f, 0.0f}, {70.0f, 45.0f, 5.0f, 0.0f, 0.0f},
