@@ -34,6 +34,7 @@ UgvPlanner::UgvPlanner(const PlannerParams& params) : params_(params), params_ok
     problem_.H(0, 0) = 2.0f;
     problem_.H(1, 1) = 2.0f;
     problem_.H(2, 2) = 2.0f * params_.slack_penalty;
+    qp_.prepare(problem_.H);  // the factorisation, at configuration instead of the first step
 }
 
 void UgvPlanner::reset() {
@@ -188,17 +189,25 @@ int UgvPlanner::build_rows(const StepInputs& s, const PlannerOutput& out) {
     if (bv.valid) {  // (20) with slack (22): grad b . u + db/dt >= -gamma b - delta
         set_row(r++, bv.grad_x, bv.grad_y, 1.0f, -params_.gamma * s.gamma_scale * bv.b - bv.db_dt);
     }
-    // Velocity and rate boxes (6d), delta >= 0 (22).
+    // Velocity and rate boxes (6d), delta >= 0 (22): their normals never change, so they are
+    // written only when the rows move (the CBF row appears or goes); the bounds every step.
     const float vmax = params_.max_speed_mps, dv = params_.max_accel_mps2 * params_.period_s;
-    set_row(r++, 1.0f, 0.0f, 0.0f, -vmax);
-    set_row(r++, -1.0f, 0.0f, 0.0f, -vmax);
-    set_row(r++, 0.0f, 1.0f, 0.0f, -vmax);
-    set_row(r++, 0.0f, -1.0f, 0.0f, -vmax);
-    set_row(r++, 1.0f, 0.0f, 0.0f, last_vx_ - dv);
-    set_row(r++, -1.0f, 0.0f, 0.0f, -(last_vx_ + dv));
-    set_row(r++, 0.0f, 1.0f, 0.0f, last_vy_ - dv);
-    set_row(r++, 0.0f, -1.0f, 0.0f, -(last_vy_ + dv));
-    set_row(r++, 0.0f, 0.0f, 1.0f, 0.0f);
+    if (r != box_first_row_) {
+        static constexpr float kNormals[kBoxRows][3] = {{1.0f, 0.0f, 0.0f}, {-1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f},
+                                                        {0.0f, -1.0f, 0.0f}, {1.0f, 0.0f, 0.0f}, {-1.0f, 0.0f, 0.0f},
+                                                        {0.0f, 1.0f, 0.0f}, {0.0f, -1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}};
+        for (int k = 0; k < kBoxRows; ++k) set_row(r + k, kNormals[k][0], kNormals[k][1], kNormals[k][2], 0.0f);
+        box_first_row_ = r;
+    }
+    problem_.b(r++) = -vmax;
+    problem_.b(r++) = -vmax;
+    problem_.b(r++) = -vmax;
+    problem_.b(r++) = -vmax;
+    problem_.b(r++) = last_vx_ - dv;
+    problem_.b(r++) = -(last_vx_ + dv);
+    problem_.b(r++) = last_vy_ - dv;
+    problem_.b(r++) = -(last_vy_ + dv);
+    problem_.b(r++) = 0.0f;
     return r;
 }
 

@@ -111,6 +111,7 @@ private:
     void solve(PlannerOutput& out, const StepInputs& s);
     void brake(PlannerOutput& out);
 
+    static constexpr int kBoxRows = 9;  ///< velocity box 4, rate box 4, delta >= 0
     PlannerParams params_;
     bool params_ok_;
     qp::DenseQp<kQpVars, kQpRows> qp_;
@@ -119,6 +120,7 @@ private:
     ObstacleState obstacles_[kMaxObstacles];
     float last_vx_ = 0.0f;
     float last_vy_ = 0.0f;
+    int box_first_row_ = -1;  ///< where the box rows' normals were last written (-1: not yet)
 };
 
 }  // namespace fleet::planner

@@ -68,6 +68,10 @@ public:
     /// Forgets the warm-start set.
     void reset() { warm_mask_ = 0; }
 
+    /// Factors H ahead of the first solve (a controller's fixed H, at configuration), so that
+    /// solve() only compares it; false when H is not positive definite (solve() says so too).
+    bool prepare(const Eigen::Matrix<float, N, N>& H) { return factor(H); }
+
 private:
     static constexpr std::size_t kN = static_cast<std::size_t>(N);  // array extents
     static constexpr std::size_t kMs = static_cast<std::size_t>(M > 0 ? M : 1);

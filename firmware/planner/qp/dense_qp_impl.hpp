@@ -310,19 +310,16 @@ QpStatus DenseQp<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, b
     Work w;
     // Row scales and tolerances; finiteness of A and b on the way (v - v is 0 for finite v,
     // NaN for NaN and inf). A zero row is satisfied (b <= 0) or contradicts itself (b > 0).
-    // Branch-free loops over the rows in use so that they vectorise.
-    float n1[kMs], inv[kMs];
-    for (int i = 0; i < rows; ++i) n1[i] = 0.0f;
-    FLEET_QP_UNROLL for (int k = 0; k < N; ++k)
-        for (int i = 0; i < rows; ++i) n1[i] += abs_f(p.A(i, k));
-    for (int i = 0; i < rows; ++i) inv[i] = 1.0f / n1[i];
+    // One pass over the rows in use, branch-free (|a_i|_1 summed in column order, k = 0..N-1).
     int bad = 0;  // bit 0: NaN or inf in a used row; bit 1: a zero row with b > 0
     for (int i = 0; i < rows; ++i) {
+        float n1 = 0.0f;
+        FLEET_QP_UNROLL for (int k = 0; k < N; ++k) n1 += abs_f(p.A(i, k));
         const float bi = p.b(i);
-        const int zero = !(n1[i] >= std::numeric_limits<float>::min());
-        const int non_finite = !((n1[i] - n1[i]) + (bi - bi) == 0.0f);
+        const int zero = !(n1 >= std::numeric_limits<float>::min());
+        const int non_finite = !((n1 - n1) + (bi - bi) == 0.0f);
         bad |= non_finite | ((zero & (bi > 0.0f)) << 1);
-        w.sc[i] = zero ? 0.0f : inv[i];
+        w.sc[i] = zero ? 0.0f : 1.0f / n1;
         w.tb[i] = detail::kFeasTol * abs_f(bi) * w.sc[i];
         w.tg[i] = w.tb[i];
     }
