@@ -16,3 +16,6 @@ set_tests_properties(codec_canmatrix_agreement PROPERTIES LABELS codec)
 add_test(NAME dbc_matches_plan
     COMMAND ${FLEET_PYTHON} ${PROJECT_SOURCE_DIR}/tools/dbc/generate_dbc.py --check ${FLEET_DBC})
 set_tests_properties(dbc_matches_plan PROPERTIES LABELS codec)
+
+# Exact float -> integer rounding of every encoded field (core/rounding.hpp) against std::round.
+fleet_add_cpputest(test_rounding LABEL codec SOURCES test_rounding.cpp LIBS fleet_core)
