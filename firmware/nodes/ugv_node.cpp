@@ -4,6 +4,10 @@ namespace fleet::nodes {
 
 using core::CodecStatus;
 
+// Every other UGV the CAN plan has IDs for is a peer of the planner's inter-UGV rows.
+static_assert(planner::UgvPlanner::peer_capacity_ok(can::UgvState::kInstances),
+              "the CAN plan's UGV family exceeds the planner's peer capacity (planner::kMaxPeers)");
+
 namespace {
 // UGV_Status.QpStatus: the solver's outcome; a QP that refused its input did not run.
 can::QpStatus qp_status_code(planner::qp::QpStatus s) {
@@ -170,7 +174,7 @@ void UgvNode::plan(const can::SimSync& sync) {
         s.vel_y_mps = o.vel_y_mps;
     }
     std::uint8_t n_peers = 0;
-    for (std::uint8_t j = 0; j < can::UgvState::kInstances; ++j) {
+    for (std::uint8_t j = 0; config_.planner.inter_ugv && j < can::UgvState::kInstances; ++j) {  // only rows read them
         if (j == self || !states_in_.has(j)) continue;
         peers_[n_peers++] = planner::PeerState{j, states_in_.latest(j).pos_x_m, states_in_.latest(j).pos_y_m};
     }
@@ -188,6 +192,7 @@ void UgvNode::plan(const can::SimSync& sync) {
     in.gamma_scale = gamma_scale_;
     last_output_ = planner_.step(in);
     if (last_output_.flags & planner::kFlagQpFallback) ++counters_.qp_fallbacks;
+    counters_.peers_over_capacity += last_output_.peers_over_capacity;
 }
 
 

@@ -62,11 +62,15 @@ public:
 
     /// Solves p into out. Warm-starts from the previous solve's active set when
     /// `warm_start` and that set is still valid for p (same rows count); cold otherwise.
-    /// Cost: O(N^3) factorisation + O(iterations * (N^2 + M N)).
+    /// Cost: O(N^3) factorisation + O(iterations * (N^2 + rows N)), rows = p.rows (not M).
     QpStatus solve(const QpProblem<N, M>& p, QpSolution<N, M>& out, bool warm_start = true);
 
     /// Forgets the warm-start set.
     void reset() { warm_mask_ = 0; }
+
+    /// Factors H ahead of the first solve (a controller's fixed H, at configuration), so that
+    /// solve() only compares it; false when H is not positive definite (solve() says so too).
+    bool prepare(const Eigen::Matrix<float, N, N>& H) { return factor(H); }
 
 private:
     static constexpr std::size_t kN = static_cast<std::size_t>(N);  // array extents
