@@ -3,8 +3,7 @@
 // the range checks behind the CRC are reached; bit 12: extended frame.
 // Properties: the catalogue's decode_values of every family and the typed decode through
 // core::Inbox<Msg>::offer agree on Ok; an accepted frame has finite values inside the DBC
-// range, re-encodes, and the re-encoded frame decodes to the same values (the one known
-// exception is tolerated unless built with FUZZ_STRICT, see crashes/README.md).
+// range, re-encodes, and the re-encoded frame decodes to the same values.
 #include <cmath>
 
 #include "core/e2e.hpp"
@@ -29,19 +28,6 @@ void check_values(const FamilyInfo& f, const double* v, std::uint8_t alive, std:
         FUZZ_CHECK(v[k] >= s.minimum - 1e-4 && v[k] <= s.maximum + 1e-4, "%s.%s = %g outside [%g, %g]", f.name, s.name,
                    v[k], s.minimum, s.maximum);
     }
-}
-
-// Some value sits at its raw limit and decodes, in float, beyond the physical limit.
-bool at_raw_bound(const FamilyInfo& f, const double* v) {
-    for (std::size_t k = 0; k < f.signal_count; ++k) {
-        const auto& s = f.signals[k];
-        const auto fv = static_cast<float>(v[k]);
-        if ((fv > static_cast<float>(s.maximum) && v[k] <= s.maximum + 0.5 * s.factor) ||
-            (fv < static_cast<float>(s.minimum) && v[k] >= s.minimum - 0.5 * s.factor)) {
-            return true;
-        }
-    }
-    return false;
 }
 
 // Result of the catalogue decode of the family that owns the frame's ID.
@@ -74,10 +60,6 @@ void typed(const hal::CanFrame& frame, const Generic& g) {
     const Msg m = inbox.latest(g.inst);
     hal::CanFrame again;
     const CodecStatus enc = fleet::can::encode(m, g.inst, again);
-#ifndef FUZZ_STRICT
-    // Known (crashes/README.md): a raw bound decodes one float step outside the DBC range.
-    if (enc == CodecStatus::OutOfRange && at_raw_bound(*g.family, g.v)) return;
-#endif
     FUZZ_CHECK(enc == CodecStatus::Ok, "%s: decoded value does not re-encode (%s)", Msg::kName,
                fleet::core::codec_status_name(enc));
     double v[kMax] = {};

@@ -83,6 +83,9 @@ def decoder_seeds(out, frames):
         write(out, "fuzz_decoders", f"id_{ident:03x}", struct.pack("<H", ident) + payload)
     # CRC written by the harness (bit 11), arbitrary bytes behind it.
     write(out, "fuzz_decoders", "forged_crc_uav_state", struct.pack("<H", 0x100 | 0x800) + bytes(range(7)))
+    # Regression seed (crashes/README.md): MON_Robustness with the "unbounded" upper end, raw 500000,
+    # which decoded one float step past 500 and did not re-encode.
+    write(out, "fuzz_decoders", "mon_robustness_upper_500", bytes.fromhex("10036560 6ffe20a107"))
 
 
 # Base IDs of the DBC's families (can_dbc/fleet.dbc).

@@ -384,7 +384,8 @@ def emit_decode(f):
             conv = f"r{k} != 0" if s.ctype() == "bool" else f"static_cast<{s.ctype()}>(r{k})"
             out.append(f"    d.{s.field} = {conv};")
         else:
-            out.append(f"    d.{s.field} = static_cast<float>(r{k}) * {flt(s.factor)} + {flt(s.offset)};")
+            out.append(f"    d.{s.field} = detail::to_physical(r{k}, {flt(s.factor)}, {flt(s.offset)}, {t}::k{s.name}Min, "
+                       f"{t}::k{s.name}Max);")
     out += [f"    instance = static_cast<std::uint8_t>(in.id - {t}::kBaseId);",
             "    m = d;",
             "    return CodecStatus::Ok;",
@@ -423,6 +424,13 @@ constexpr std::int64_t take(std::uint64_t bits, unsigned start, unsigned length,
         return static_cast<std::int64_t>(v | ~mask);
     }
     return static_cast<std::int64_t>(v);
+}
+
+/// Raw -> physical. A raw value inside its range can still land one float step outside
+/// [min, max] (500000 x 0.001f = 500.00003f), which encode() would then refuse: kept inside.
+constexpr float to_physical(std::int64_t raw, float factor, float offset, float min, float max) {
+    const float v = static_cast<float>(raw) * factor + offset;
+    return v < min ? min : (v > max ? max : v);
 }
 
 /// Physical -> raw with round-half-away-from-zero; rejects NaN/inf and values outside [min, max].
