@@ -18,9 +18,11 @@ set(FLEET_STM32F446_MONITOR_FORMULAS "phi1;phi2;phi3;phi4;ugv_separation" CACHE 
     "Formulas of specs/phi.sastl the STM32F446 monitor image evaluates")
 option(FLEET_STM32F446_WATCHDOG "Start the independent watchdog in the STM32F446 images" ON)
 
-include(${CMAKE_CURRENT_SOURCE_DIR}/images/scenario_header.cmake)
+# The node configurations written on the host from the scenario by the simulator's own mapping
+# (tools/node_config_table, sim_host/apps/node_params.hpp): fleet_image/node_configs.hpp.
 set(image_generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
-fleet_generate_scenario_header(${FLEET_STM32F446_SCENARIO} ${image_generated}/fleet_image/scenario_values.hpp)
+file(MAKE_DIRECTORY ${image_generated})
+fleet_node_config_table(${image_generated}/fleet_image/node_configs.hpp SCENARIO ${FLEET_STM32F446_SCENARIO})
 
 # The monitor's spec compiled on the host into a constant (tools/spec_table): it sits in
 # flash, and the image needs neither the parser nor its stack (33 levels x ~1 KB).
@@ -31,7 +33,8 @@ fleet_spec_table(${image_generated}/mission_spec_table.cpp
     FORMULAS ${FLEET_STM32F446_MONITOR_FORMULAS})
 
 add_library(fleet_stm32f446_image_config STATIC
-    ${image_generated}/mission_spec_table.cpp)
+    ${image_generated}/mission_spec_table.cpp
+    ${image_generated}/fleet_image/node_configs.hpp)
 target_include_directories(fleet_stm32f446_image_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${image_generated})
 target_link_libraries(fleet_stm32f446_image_config PUBLIC fleet_firmware)
 target_compile_definitions(fleet_stm32f446_image_config PUBLIC FLEET_IMAGE_MONITOR_CELLS=${FLEET_STM32F446_MONITOR_CELLS})

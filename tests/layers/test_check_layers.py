@@ -19,7 +19,7 @@ INJECTIONS = [
      '(sim_host): firmware/core may include'),
     ("firmware/monitor/engine.hpp", '#include "../../sim_host/scenario/spec_text.hpp"',
      '(sim_host): firmware/monitor may include'),
-    ("firmware/nodes/uav_node.hpp", '#include "images/node_configs.hpp"',
+    ("firmware/nodes/uav_node.hpp", '#include "images/image_loop.hpp"',
      '(targets/stm32f446): firmware/nodes may include'),
     ("firmware/nodes/ugv_node.cpp", '#include "../../tools/qemu_replay/file_stream.hpp"',
      '(tools): firmware/nodes may include'),

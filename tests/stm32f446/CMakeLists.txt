@@ -24,3 +24,17 @@ target_compile_definitions(test_stm32f446_images PRIVATE
     FLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FLEET_IMAGE_SCENARIO="${FLEET_STM32F446_SCENARIO}"
     FLEET_IMAGE_MONITOR_FORMULAS="${image_formulas}")
+
+# The generated image configs of the other scenarios too (moving obstacles, formation with
+# inter-UGV rows, the small CI fleet): every field equal to the host's for that file.
+foreach(scenario ci_small dense_obstacles formation)
+    set(dir ${CMAKE_CURRENT_BINARY_DIR}/configs_${scenario})
+    fleet_node_config_table(${dir}/fleet_image/node_configs.hpp
+        SCENARIO ${PROJECT_SOURCE_DIR}/sim_host/scenarios/${scenario}.json)
+    fleet_add_cpputest(test_stm32f446_image_configs_${scenario} LABEL hal
+        SOURCES test_image_configs.cpp ${dir}/fleet_image/node_configs.hpp
+        LIBS fleet_sim_core)
+    target_include_directories(test_stm32f446_image_configs_${scenario} PRIVATE ${dir})
+    target_compile_definitions(test_stm32f446_image_configs_${scenario} PRIVATE
+        FLEET_IMAGE_SCENARIO="${PROJECT_SOURCE_DIR}/sim_host/scenarios/${scenario}.json")
+endforeach()

@@ -1,10 +1,12 @@
-// The flash images' node configurations equal what the host builds from the same scenario
-// file (sim_host: load_scenario + node_params.hpp), field by field.
+// The flash images' node configurations (fleet_image/node_configs.hpp, written at build time by
+// tools/node_config_table) equal what the host builds from the same scenario file (sim_host:
+// load_scenario + node_params.hpp), field by field: the generator writes every field it knows,
+// and this checks it knows them all and writes them bit for bit.
 #include <cstring>
 #include <string>
 
 #include "apps/node_params.hpp"
-#include "images/node_configs.hpp"
+#include "fleet_image/node_configs.hpp"
 #include "scenario/scenario.hpp"
 
 #include "CppUTest/TestHarness.h"
@@ -71,7 +73,7 @@ TEST(ImageConfigs, UavConfigsEqualTheHostOnes) {
         check_coverage(host.coverage, image.coverage);
         check_mission(host.mission, image.mission);
     }
-    CHECK_TRUE(fleet::coverage::params_valid(fleet::image::coverage_params()));
+    CHECK_TRUE(fleet::coverage::params_valid(fleet::image::uav_config(0).coverage));
 }
 
 TEST(ImageConfigs, UgvConfigsEqualTheHostOnes) {
@@ -83,7 +85,7 @@ TEST(ImageConfigs, UgvConfigsEqualTheHostOnes) {
         check_planner(host.planner, image.planner);
         check_mission(host.mission, image.mission);
     }
-    CHECK_TRUE(fleet::planner::params_valid(fleet::image::planner_params()));
+    if (s.ugvs > 0) CHECK_TRUE(fleet::planner::params_valid(fleet::image::ugv_config(0).planner));
 }
 
 TEST(ImageConfigs, MonitorConfigEqualsTheHostOne) {

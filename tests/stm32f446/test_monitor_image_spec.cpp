@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "fleet_image/node_configs.hpp"
 #include "images/mission_spec.hpp"
-#include "images/node_configs.hpp"
 #include "monitor/spec_parser.hpp"
 #include "scenario/mission_spec.hpp"
 #include "scenario/scenario.hpp"

@@ -10,7 +10,7 @@
 #include "fleet_can/codecs.hpp"
 #include "images/image_status.hpp"
 #include "images/static_instance.hpp"
-#include "images/node_configs.hpp"
+#include "fleet_image/node_configs.hpp"
 #include "stm32f446/board.hpp"
 
 namespace fleet::image {

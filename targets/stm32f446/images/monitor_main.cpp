@@ -5,7 +5,7 @@
 // fleet_image_status.monitor_cells_required, not a crash: the image then only drains frames.
 #include "images/image_loop.hpp"
 #include "images/mission_spec.hpp"
-#include "images/node_configs.hpp"
+#include "fleet_image/node_configs.hpp"
 #include "images/static_instance.hpp"
 
 namespace {

@@ -2,7 +2,7 @@
 // coverage parameters, index FLEET_IMAGE_NODE_INDEX (CMake: FLEET_STM32F446_NODE_INDEX).
 #include "coverage/coverage_params.hpp"
 #include "images/image_loop.hpp"
-#include "images/node_configs.hpp"
+#include "fleet_image/node_configs.hpp"
 #include "images/static_instance.hpp"
 
 namespace {

@@ -1,7 +1,7 @@
 // UGV node image for the Nucleo-F446RE: UgvNode with the scenario's planner parameters,
 // index FLEET_IMAGE_NODE_INDEX (CMake: FLEET_STM32F446_NODE_INDEX).
 #include "images/image_loop.hpp"
-#include "images/node_configs.hpp"
+#include "fleet_image/node_configs.hpp"
 #include "images/static_instance.hpp"
 #include "planner/planner_params.hpp"
 
