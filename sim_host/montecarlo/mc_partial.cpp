@@ -11,6 +11,8 @@
 #include <map>
 #include <sstream>
 
+#include "io/read_file.hpp"
+
 namespace fleet::sim::montecarlo {
 
 namespace {
@@ -221,11 +223,9 @@ void shard_seeds(int count, const Shard& shard, int& first, int& last) {
 }
 
 bool file_fingerprint(const std::string& path, std::string& hex) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
-    std::stringstream bytes;
-    bytes << in.rdbuf();
-    hex = hex64(fnv1a64(bytes.str()));
+    std::string bytes;
+    if (!read_file(path, bytes)) return false;
+    hex = hex64(fnv1a64(bytes));
     return true;
 }
 

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/read_file.hpp"
 #include "monitor/spec_parser.hpp"
 #include "scenario/spec_text.hpp"
 
@@ -18,14 +19,12 @@ std::string with_scenario_constants(const std::string& text, const Scenario& s) 
 
 bool load_mission_spec(const std::string& path, const Scenario& s, monitor::CompiledSpec& out,
                        std::vector<std::string>& names, std::string& error) {
-    std::ifstream in(path);
-    if (!in) {
+    std::string source;
+    if (!read_file(path, source)) {
         error = path + ": cannot open";
         return false;
     }
-    std::stringstream buf;
-    buf << in.rdbuf();
-    const std::string text = with_scenario_constants(buf.str(), s);
+    const std::string text = with_scenario_constants(source, s);
     monitor::LoadError err;
     if (monitor::load_spec(text.data(), text.size(), static_cast<float>(s.tick_period_ms) / 1000.0f, out, err) !=
         monitor::LoadStatus::Ok) {

@@ -1,5 +1,6 @@
 #include "scenario/scenario.hpp"
 
+#include "io/read_file.hpp"
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -398,14 +399,12 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
 }
 
 bool load_scenario(const std::string& path, Scenario& out, std::string& error) {
-    std::ifstream in(path);
-    if (!in) {
+    std::string text;
+    if (!read_file(path, text)) {
         error = path + ": cannot open";
         return false;
     }
-    std::stringstream buf;
-    buf << in.rdbuf();
-    return parse_scenario(buf.str(), path, out, error);
+    return parse_scenario(text, path, out, error);
 }
 
 }  // namespace fleet::sim

@@ -7,6 +7,7 @@
 
 #include "apps/node_params.hpp"
 #include "fuzz_common.hpp"
+#include "io/read_file.hpp"
 #include "monitor/spec_parser.hpp"
 #include "scenario/mission_spec.hpp"
 #include "scenario/scenario.hpp"
@@ -19,10 +20,7 @@ fleet::monitor::CompiledSpec g_spec;
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-    std::ifstream in(FUZZ_SPEC_PATH);
-    std::stringstream buf;
-    buf << in.rdbuf();
-    g_spec_text = buf.str();
+    fleet::sim::read_file(FUZZ_SPEC_PATH, g_spec_text);
     FUZZ_CHECK(!g_spec_text.empty(), "cannot read %s", FUZZ_SPEC_PATH);
     return 0;
 }

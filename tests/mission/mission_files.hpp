@@ -5,13 +5,15 @@
 #include <sstream>
 #include <string>
 
+#include "io/read_file.hpp"
+
 namespace fleet::test {
 
+/// The file's text; empty when it cannot be read (the checks on it then fail).
 inline std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
+    std::string text;
+    sim::read_file(path, text);
+    return text;
 }
 
 /// FLEET_TEST_OUT_DIR/<tag>, emptied.

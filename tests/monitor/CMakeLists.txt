@@ -15,7 +15,8 @@ add_library(fleet_monitor_testkit STATIC
     generators.cpp
     mission.cpp
     scaled_world.cpp)
-target_include_directories(fleet_monitor_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# sim_host: its whole-file reader (io/read_file.hpp) for the spec files.
+target_include_directories(fleet_monitor_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim_host)
 target_link_libraries(fleet_monitor_testkit PUBLIC fleet_firmware fleet_monitor_reference)
 target_compile_options(fleet_monitor_testkit PRIVATE -Wall -Wextra -Wshadow)
 target_compile_definitions(fleet_monitor_testkit PUBLIC FLEET_SPECS_DIR="${PROJECT_SOURCE_DIR}/specs")

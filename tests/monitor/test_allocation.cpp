@@ -10,6 +10,7 @@
 #include "CppUTest/TestHarness.h"
 #include "alloc_counter.hpp"
 #include "harness.hpp"
+#include "io/read_file.hpp"
 #include "mission.hpp"
 #include "monitor/engine.hpp"
 #include "monitor/spec_parser.hpp"
@@ -20,10 +21,8 @@ using namespace fleet::monitor::testing;
 TEST_GROUP(MonitorAllocation){};
 
 TEST(MonitorAllocation, LoadBeginStepFinishAllocateNothing) {
-    std::ifstream in(std::string(FLEET_SPECS_DIR) + "/phi.sastl");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
+    std::string text;
+    CHECK_TRUE(fleet::sim::read_file(std::string(FLEET_SPECS_DIR) + "/phi.sastl", text));
     MissionFaults faults;
     faults.ugv_collides = true;
     const Trace trace = synthetic_mission(0.1, 9, faults);

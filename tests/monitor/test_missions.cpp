@@ -12,6 +12,7 @@
 
 #include "CppUTest/TestHarness.h"
 #include "harness.hpp"
+#include "io/read_file.hpp"
 #include "mission.hpp"
 #include "ref_eval.hpp"
 #include "ref_spec.hpp"
@@ -22,10 +23,9 @@ using namespace fleet::monitor::testing;
 namespace {
 
 std::string spec_text() {
-    std::ifstream in(std::string(FLEET_SPECS_DIR) + "/phi.sastl");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    std::string text;
+    CHECK_TRUE(fleet::sim::read_file(std::string(FLEET_SPECS_DIR) + "/phi.sastl", text));
+    return text;
 }
 
 struct Outcome {

@@ -8,6 +8,7 @@
 
 #include "CppUTest/TestHarness.h"
 #include "harness.hpp"
+#include "io/read_file.hpp"
 #include "monitor/engine.hpp"
 #include "monitor/spec_parser.hpp"
 
@@ -17,10 +18,9 @@ using namespace fleet::monitor::testing;
 namespace {
 
 std::string read_file(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    std::string text;
+    CHECK_TEXT(fleet::sim::read_file(path, text), path.c_str());
+    return text;
 }
 
 // Loads `text` as file "specs/x.sastl" and returns the formatted error ("" when it loads).

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "io/read_file.hpp"
 #include "monitor/compiled_spec.hpp"
 #include "monitor/spec_parser.hpp"
 #include "scenario/spec_text.hpp"
@@ -22,10 +23,9 @@ using namespace fleet::monitor;
 namespace {
 
 std::unique_ptr<CompiledSpec> runtime(const char* formulas) {
-    std::ifstream in(std::string(FLEET_SPECS_DIR) + "/phi.sastl");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string text = fleet::sim::with_constants(ss.str(), {{"t_c", 60}, {"t_f", 110}, {"r_s", 40}});
+    std::string source;
+    CHECK_TRUE(fleet::sim::read_file(std::string(FLEET_SPECS_DIR) + "/phi.sastl", source));
+    std::string text = fleet::sim::with_constants(source, {{"t_c", 60}, {"t_f", 110}, {"r_s", 40}});
     if (formulas != nullptr) text = fleet::sim::with_formulas(text, {"phi1", "phi3", "ugv_separation"});
     auto spec = std::make_unique<CompiledSpec>();
     LoadError err;

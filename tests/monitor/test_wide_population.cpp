@@ -11,6 +11,7 @@
 #include <string>
 
 #include "harness.hpp"
+#include "io/read_file.hpp"
 #include "monitor/spatial_index.hpp"
 #include "ref_eval.hpp"
 #include "ref_spec.hpp"
@@ -24,10 +25,9 @@ using namespace fleet::monitor::testing;
 namespace {
 
 std::string phi1_to_phi4(double t_c_s, double t_f_s) {
-    std::ifstream in(std::string(FLEET_SPECS_DIR) + "/phi.sastl");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return fleet::sim::with_constants(fleet::sim::with_formulas(ss.str(), {"phi1", "phi2", "phi3", "phi4"}),
+    std::string text;
+    CHECK_TRUE(fleet::sim::read_file(std::string(FLEET_SPECS_DIR) + "/phi.sastl", text));
+    return fleet::sim::with_constants(fleet::sim::with_formulas(text, {"phi1", "phi2", "phi3", "phi4"}),
                                       {{"t_c", t_c_s}, {"t_f", t_f_s}});
 }
 

@@ -10,6 +10,7 @@
 
 #include "fleet_image/node_configs.hpp"
 #include "images/mission_spec.hpp"
+#include "io/read_file.hpp"
 #include "monitor/spec_parser.hpp"
 #include "scenario/mission_spec.hpp"
 #include "scenario/scenario.hpp"
@@ -37,13 +38,12 @@ TEST(MonitorImageSpec, TableIsTheHostsSpecForTheScenario) {
     fleet::sim::Scenario s;
     std::string error;
     CHECK_TEXT(fleet::sim::load_scenario(FLEET_IMAGE_SCENARIO, s, error), error.c_str());
-    std::ifstream in(std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl");
-    std::stringstream text;
-    text << in.rdbuf();
+    std::string text;
+    CHECK_TRUE(fleet::sim::read_file(std::string(FLEET_SOURCE_DIR) + "/specs/phi.sastl", text));
     std::vector<std::string> names;
     std::stringstream list(FLEET_IMAGE_MONITOR_FORMULAS);
     for (std::string n; std::getline(list, n, ',');) names.push_back(n);
-    const std::string source = fleet::sim::with_formulas(fleet::sim::with_scenario_constants(text.str(), s), names);
+    const std::string source = fleet::sim::with_formulas(fleet::sim::with_scenario_constants(text, s), names);
     auto want = std::make_unique<fleet::monitor::CompiledSpec>();
     fleet::monitor::LoadError err;
     CHECK(fleet::monitor::load_spec(source.data(), source.size(), static_cast<float>(s.tick_period_ms) / 1000.0f, *want,

@@ -15,6 +15,7 @@
 #include "apps/realtime_loop.hpp"
 #include "fleet_can/codecs.hpp"
 #include "hal/linux/posix_clock.hpp"
+#include "io/read_file.hpp"
 
 // CppUTest last: its leak-detection macros redefine new.
 #include "CppUTest/TestHarness.h"
@@ -95,10 +96,9 @@ int run_report(const std::string& records, const std::string& report_dir, std::s
 }
 
 std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    std::string text;
+    fleet::sim::read_file(path, text);
+    return text;
 }
 }  // namespace
 

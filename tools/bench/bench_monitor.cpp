@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "harness.hpp"
+#include "io/read_file.hpp"
 #include "monitor/engine.hpp"
 #include "scaled_world.hpp"
 #include "scenario/spec_text.hpp"
@@ -65,13 +66,12 @@ std::vector<std::string> formulas_of(const std::string& family) {
 }
 
 std::string spec_for(const std::string& family, double t_c_s, double t_f_s, bool timed = false) {
-    std::ifstream in(std::string(FLEET_SPECS_DIR) + "/phi.sastl");
-    std::stringstream ss;
-    ss << in.rdbuf();
+    std::string source;
+    if (!fleet::sim::read_file(std::string(FLEET_SPECS_DIR) + "/phi.sastl", source)) std::fprintf(stderr, "cannot read phi.sastl\n");
     const std::vector<std::string> names = formulas_of(family);
     bool near = false;
     for (const std::string& n : names) near = near || n == "phi3_near";
-    std::string text = fleet::sim::with_formulas(ss.str(), names) + (near ? kPhi3Near : "");
+    std::string text = fleet::sim::with_formulas(source, names) + (near ? kPhi3Near : "");
     // Timed runs: the engine skips samples before a window opens, so the planning windows
     // start at 0 instead of t_c (phi3, phi4 and phi3_near are evaluated from the first tick).
     for (std::size_t at; timed && (at = text.find("[t_c, t_f]")) != std::string::npos;) text.replace(at, 10, "[0, t_f]");

@@ -20,6 +20,7 @@
 #include "apps/node_params.hpp"
 #include "candump/candump_format.hpp"
 #include "file_stream.hpp"
+#include "io/read_file.hpp"
 #include "monitor/spec_parser.hpp"
 #include "replay/replay_config.hpp"
 #include "scenario/mission_spec.hpp"
@@ -31,15 +32,6 @@ using namespace fleet;
 int fail(const std::string& msg) {
     std::fprintf(stderr, "fleet_replay_prepare: %s\n", msg.c_str());
     return 1;
-}
-
-bool read_text(const std::string& path, std::string& out) {
-    std::ifstream in(path);
-    if (!in) return false;
-    std::stringstream buf;
-    buf << in.rdbuf();
-    out = buf.str();
-    return true;
 }
 
 bool write_text(const std::string& path, const std::string& text) {
@@ -112,7 +104,7 @@ int main(int argc, char** argv) {
     if (role == replay::Role::Monitor) {
         config->monitor = sim::monitor_config(s);
         std::string source;
-        if (!read_text(spec_path, source)) return fail(spec_path + ": cannot open");
+        if (!sim::read_file(spec_path, source)) return fail(spec_path + ": cannot open");
         std::set<std::string> keep;
         if (!formulas.empty()) {
             std::stringstream list(formulas);

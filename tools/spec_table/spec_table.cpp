@@ -10,13 +10,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "io/read_file.hpp"
 #include "monitor/compiled_spec.hpp"
 #include "monitor/spec_parser.hpp"
 #include "scenario/mission_spec.hpp"
@@ -107,14 +107,11 @@ int main(int argc, char** argv) {
                      "[--const NAME=VALUE]...\n");
         return 2;
     }
-    std::ifstream in(spec_path);
-    if (!in) {
+    std::string text;
+    if (!fleet::sim::read_file(spec_path, text)) {
         std::fprintf(stderr, "spec_table: cannot open %s\n", spec_path.c_str());
         return 2;
     }
-    std::stringstream buf;
-    buf << in.rdbuf();
-    std::string text = buf.str();
     if (!scenario_path.empty()) text = fleet::sim::with_scenario_constants(text, scenario);
     text = fleet::sim::with_constants(text, constants);
     if (!formulas.empty()) text = fleet::sim::with_formulas(text, formulas);
