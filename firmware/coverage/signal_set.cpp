@@ -1,5 +1,6 @@
 #include "coverage/signal_set.hpp"
 
+#include "core/sorted_insert.hpp"
 #include "coverage/lattice.hpp"
 
 namespace fleet::coverage {
@@ -27,12 +28,7 @@ SignalAdd SignalSet::add(const Signal& s) {
     }
     // Kept sorted by index: the density table then sums in the same order whatever the
     // order the signals were learnt in (bit-identical runs across transports, docs/design.md §6).
-    std::uint8_t pos = count_;
-    while (pos > 0 && signals_[pos - 1].index > s.index) {
-        signals_[pos] = signals_[pos - 1];
-        --pos;
-    }
-    signals_[pos] = s;
+    signals_[core::open_sorted_slot(signals_, count_, s.index, [](const Signal& e) { return e.index; })] = s;
     ++count_;
     ++version_;
     return SignalAdd::Added;

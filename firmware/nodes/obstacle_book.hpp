@@ -4,6 +4,8 @@
 // obstacles with constant velocity (what the handoff gives the UGVs at t_c).
 #include <cstdint>
 
+#include "core/sorted_insert.hpp"
+
 namespace fleet::nodes {
 
 struct Obstacle {
@@ -31,13 +33,8 @@ public:
                 return Update::Full;
             }
             // Sorted by index: consumers iterate in the same order whatever the arrival order.
-            std::uint8_t pos = count_;
-            while (pos > 0 && items_[pos - 1].index > index) {
-                items_[pos] = items_[pos - 1];
-                --pos;
-            }
+            o = &items_[core::open_sorted_slot(items_, count_, index, [](const Obstacle& e) { return e.index; })];
             ++count_;
-            o = &items_[pos];
             *o = Obstacle{};
             o->index = index;
             o->x_m = x_m;

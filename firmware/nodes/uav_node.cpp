@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/sorted_insert.hpp"
+
 namespace fleet::nodes {
 
 using core::CodecStatus;
@@ -11,12 +13,8 @@ namespace {
 // the order detections arrived in within a tick (docs/design.md §6).
 void push_sorted(std::uint8_t* q, std::uint8_t& n, std::uint8_t capacity, std::uint8_t v) {
     if (n == capacity) return;
-    std::uint8_t pos = n++;
-    while (pos > 0 && q[pos - 1] > v) {
-        q[pos] = q[pos - 1];
-        --pos;
-    }
-    q[pos] = v;
+    q[core::open_sorted_slot(q, n, v, [](std::uint8_t e) { return e; })] = v;
+    ++n;
 }
 
 std::uint8_t pop_front(std::uint8_t* q, std::uint8_t& n) {

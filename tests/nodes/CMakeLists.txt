@@ -6,3 +6,6 @@ fleet_add_cpputest(test_uav_node LABEL coverage
 fleet_add_cpputest(test_ugv_node LABEL planner
     SOURCES test_ugv_node.cpp
     LIBS fleet_firmware fleet_hal_loopback fleet_hal_linux)
+
+# The sorted insertion shared by the UAV's queues, the signal set and the obstacle book.
+fleet_add_cpputest(test_sorted_insert LABEL coverage SOURCES test_sorted_insert.cpp LIBS fleet_firmware)
