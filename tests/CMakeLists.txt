@@ -10,12 +10,20 @@ target_link_libraries(fleet_test_support PUBLIC CppUTest::CppUTestExt CppUTest::
 target_link_options(fleet_test_support INTERFACE
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free)
 
-# fleet_add_cpputest(<name> LABEL <capability> SOURCES ... [LIBS ...])
+# fleet_add_cpputest(<name> [MISSION] LABEL <capability> SOURCES ... [LIBS ...])
 # One CppUTest binary, registered with CTest under the capability label (docs/design.md §7).
+# MISSION: a test that runs missions: tests/mission's helpers (mission_files.hpp) on its include
+# path, FLEET_SCENARIO_DIR (sim_host/scenarios) and FLEET_TEST_OUT_DIR (out/ in its build folder).
 function(fleet_add_cpputest name)
-    cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(ARG "MISSION" "LABEL" "SOURCES;LIBS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} fleet_test_support)
+    if(ARG_MISSION)
+        target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/mission)
+        target_compile_definitions(${name} PRIVATE
+            FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
+            FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+    endif()
     add_test(NAME ${name} COMMAND ${name})
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABEL}")
 endfunction()

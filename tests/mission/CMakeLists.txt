@@ -1,19 +1,13 @@
 # Whole missions: in one process over the loopback bus (here), and over a real vcan with
 # one process per node (run_vcan_mission.sh, from the host-release build).
-fleet_add_cpputest(test_mission_inproc LABEL mission
+fleet_add_cpputest(test_mission_inproc MISSION LABEL mission
     SOURCES test_mission_inproc.cpp
     LIBS fleet_sim_core)
-target_compile_definitions(test_mission_inproc PRIVATE
-    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
 
 # The monitor node over a recorded mission: zero allocations from first frame to report.
-fleet_add_cpputest(test_monitor_node_allocation LABEL monitor
+fleet_add_cpputest(test_monitor_node_allocation MISSION LABEL monitor
     SOURCES test_monitor_node_allocation.cpp
     LIBS fleet_sim_core)
-target_compile_definitions(test_monitor_node_allocation PRIVATE
-    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
 
 if(FLEET_VCAN_TESTS)
     foreach(check determinism node-killed)
@@ -74,9 +68,6 @@ add_test(NAME mission_monte_carlo_floors_checker
 set_tests_properties(mission_monte_carlo_floors_checker PROPERTIES LABELS "mission" TIMEOUT 60)
 
 # Monitored mode: the advice follows the spec's phi3 (the engine), corrected targets are clear.
-fleet_add_cpputest(test_advice_from_engine LABEL mission
+fleet_add_cpputest(test_advice_from_engine MISSION LABEL mission
     SOURCES test_advice_from_engine.cpp
     LIBS fleet_sim_core)
-target_compile_definitions(test_advice_from_engine PRIVATE
-    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")

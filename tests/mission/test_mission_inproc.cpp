@@ -12,8 +12,8 @@
 #include "mission_files.hpp"
 #include "scenario/scenario.hpp"
 
-// CppUTest last: its leak-detection macros redefine new.
-#include "CppUTest/TestHarness.h"
+// Last: it includes CppUTest, whose leak-detection macros redefine new.
+#include "mission_run.hpp"
 
 using namespace fleet::sim;
 using fleet::test::fresh_dir;
@@ -21,13 +21,7 @@ using fleet::test::slurp;
 
 namespace {
 
-Scenario load(const char* name) {
-    Scenario s;
-    std::string error;
-    const std::string path = std::string(FLEET_SCENARIO_DIR) + "/" + name;
-    CHECK_TEXT(load_scenario(path, s, error), error.c_str());
-    return s;
-}
+Scenario load(const char* name) { return fleet::test::scenario_file(name); }
 
 /// Last row per UGV of ugv_trace.csv: x, y, target x, target y, flags.
 struct UgvEnd {
@@ -92,13 +86,11 @@ TEST_GROUP(MissionInProcess){};
 
 TEST(MissionInProcess, LockstepRunsAreBitIdentical) {
     const Scenario s = load("ci_small.json");
-    std::string a = fresh_dir("det_a"), b = fresh_dir("det_b"), error;
+    std::string a = fresh_dir("det_a"), b = fresh_dir("det_b");
     for (const std::string& dir : {a, b}) {
         InProcessOptions opt;
         opt.out_dir = dir;
-        InProcessMission m(s, opt);
-        MissionResult r;
-        CHECK_TEXT(m.run(r, error), error.c_str());
+        const MissionResult r = fleet::test::run_inproc(s, opt);
         LONGS_EQUAL(0, r.sim.missing_frames);
     }
     for (const char* f : {"uav_trace.csv", "ugv_trace.csv", "bus.log"}) {
@@ -114,10 +106,7 @@ TEST(MissionInProcess, PaperDefaultEveryUgvReachesItsTargetClearOfObstacles) {
     InProcessOptions opt;
     opt.out_dir = dir;
     opt.bus_log = false;
-    InProcessMission m(s, opt);
-    MissionResult r;
-    std::string error;
-    CHECK_TEXT(m.run(r, error), error.c_str());
+    const MissionResult r = fleet::test::run_inproc(s, opt);
     LONGS_EQUAL(0, r.sim.missing_frames);
     const std::vector<UgvEnd> end = ugv_ends(dir, s.ugvs);
     int reached = 0;
@@ -136,10 +125,7 @@ TEST(MissionInProcess, NodeLostMidRunIsDetectedAndTheRunStillEnds) {
     opt.out_dir = fresh_dir("killed");
     opt.kill_uav = 1;
     opt.kill_uav_at_tick = 50;
-    InProcessMission m(s, opt);
-    MissionResult r;
-    std::string error;
-    CHECK_TEXT(m.run(r, error), error.c_str());
+    const MissionResult r = fleet::test::run_inproc(s, opt);
     LONGS_EQUAL(s.ticks_to_tf() + 2, r.ticks);
     LONGS_EQUAL(1, r.sim.nodes_lost_total);
     CHECK(r.sim.missing_frames >= SimCore::kDeadAfterMisses);

@@ -1,12 +1,8 @@
 # Reliability: freshness and sender checks, forged and replayed frames over a whole mission.
 fleet_add_cpputest(test_sync_gate LABEL reliability SOURCES test_sync_gate.cpp LIBS fleet_firmware)
-fleet_add_cpputest(test_forged_frames LABEL reliability
+fleet_add_cpputest(test_forged_frames MISSION LABEL reliability
     SOURCES test_forged_frames.cpp
     LIBS fleet_sim_core)
-target_include_directories(test_forged_frames PRIVATE ${PROJECT_SOURCE_DIR}/tests/mission)
-target_compile_definitions(test_forged_frames PRIVATE
-    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
 fleet_add_cpputest(test_nan_robustness LABEL reliability SOURCES test_nan_robustness.cpp LIBS fleet_firmware)
 
 # Ctrl-C at random moments of a vcan run (inside User-Mode Linux where the kernel lacks vcan):
@@ -17,9 +13,5 @@ if(FLEET_VCAN_TESTS)
             ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/sigint 3 7)
     set_tests_properties(reliability_vcan_sigint PROPERTIES LABELS "reliability;vcan;release" TIMEOUT 900)
 endif()
-fleet_add_cpputest(test_lossy_bus LABEL reliability SOURCES test_lossy_bus.cpp LIBS fleet_sim_core)
-target_include_directories(test_lossy_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/mission)
-target_compile_definitions(test_lossy_bus PRIVATE
-    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+fleet_add_cpputest(test_lossy_bus MISSION LABEL reliability SOURCES test_lossy_bus.cpp LIBS fleet_sim_core)
 fleet_add_cpputest(test_sync_silence LABEL reliability SOURCES test_sync_silence.cpp LIBS fleet_firmware)

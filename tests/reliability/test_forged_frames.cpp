@@ -12,8 +12,8 @@
 #include "mission_files.hpp"
 #include "scenario/scenario.hpp"
 
-// CppUTest last: its leak-detection macros redefine new.
-#include "CppUTest/TestHarness.h"
+// Last: it includes CppUTest, whose leak-detection macros redefine new.
+#include "mission_run.hpp"
 
 using namespace fleet;
 using namespace fleet::sim;
@@ -22,12 +22,7 @@ using fleet::test::slurp;
 
 namespace {
 
-Scenario ci_small() {
-    Scenario s;
-    std::string error;
-    CHECK_TEXT(load_scenario(std::string(FLEET_SCENARIO_DIR) + "/ci_small.json", s, error), error.c_str());
-    return s;
-}
+Scenario ci_small() { return fleet::test::scenario_file("ci_small.json"); }
 
 struct Outcome {
     std::string dir;
@@ -40,9 +35,7 @@ Outcome run_mission(const std::string& tag, const std::vector<std::pair<int, hal
     InProcessOptions opt;
     opt.out_dir = o.dir;
     opt.inject = inject;
-    InProcessMission m(ci_small(), opt);
-    std::string error;
-    CHECK_TEXT(m.run(o.result, error), error.c_str());
+    o.result = fleet::test::run_inproc(ci_small(), opt);
     return o;
 }
 

@@ -11,8 +11,8 @@
 #include "nodes/echo_history.hpp"
 #include "scenario/scenario.hpp"
 
-// CppUTest last: its leak-detection macros redefine new.
-#include "CppUTest/TestHarness.h"
+// Last: it includes CppUTest, whose leak-detection macros redefine new.
+#include "mission_run.hpp"
 
 using namespace fleet;
 using namespace fleet::sim;
@@ -21,20 +21,9 @@ using fleet::test::slurp;
 
 namespace {
 
-Scenario ci_small() {
-    Scenario s;
-    std::string error;
-    CHECK_TEXT(load_scenario(std::string(FLEET_SCENARIO_DIR) + "/ci_small.json", s, error), error.c_str());
-    return s;
-}
+Scenario ci_small() { return fleet::test::scenario_file("ci_small.json"); }
 
-MissionResult run_with(const InProcessOptions& opt) {
-    MissionResult r;
-    InProcessMission m(ci_small(), opt);
-    std::string error;
-    CHECK_TEXT(m.run(r, error), error.c_str());
-    return r;
-}
+MissionResult run_with(const InProcessOptions& opt) { return fleet::test::run_inproc(ci_small(), opt); }
 
 int count_of(const std::string& text, const std::string& what) {
     int n = 0;

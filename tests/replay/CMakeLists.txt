@@ -1,20 +1,12 @@
 # Offline monitoring of a recorded bus (sim_host/replay/, fleet_monitor --replay).
-fleet_add_cpputest(test_monitor_replay LABEL monitor
+fleet_add_cpputest(test_monitor_replay MISSION LABEL monitor
     SOURCES test_monitor_replay.cpp test_bus_log_reader.cpp
     LIBS fleet_replay)
-target_include_directories(test_monitor_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests/mission)
-target_compile_definitions(test_monitor_replay PRIVATE
-    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
 # The paper's default mission (2002 ticks, 40 vehicles): optimised build only.
 if(FLEET_SLOW_TESTS)
-    fleet_add_cpputest(test_monitor_replay_paper LABEL monitor
+    fleet_add_cpputest(test_monitor_replay_paper MISSION LABEL monitor
         SOURCES test_monitor_replay_paper.cpp
         LIBS fleet_replay)
-    target_include_directories(test_monitor_replay_paper PRIVATE ${PROJECT_SOURCE_DIR}/tests/mission)
-    target_compile_definitions(test_monitor_replay_paper PRIVATE
-        FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-        FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
 endif()
 
 # canplayer plays a recorded mission into vcan0, the live fleet_monitor evaluates it: the same

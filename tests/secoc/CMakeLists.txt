@@ -13,10 +13,6 @@ fleet_add_cpputest(test_secoc_port LABEL reliability
     LIBS fleet_firmware fleet_hal_loopback)
 
 # SecOC over a whole in-process mission: same outputs on and off, forgeries and replays rejected.
-fleet_add_cpputest(test_secoc_mission LABEL reliability
+fleet_add_cpputest(test_secoc_mission MISSION LABEL reliability
     SOURCES test_secoc_mission.cpp
     LIBS fleet_sim_core)
-target_include_directories(test_secoc_mission PRIVATE ${PROJECT_SOURCE_DIR}/tests/mission)
-target_compile_definitions(test_secoc_mission PRIVATE
-    FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
-    FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")

@@ -22,8 +22,8 @@
 #include "scenario/scenario.hpp"
 #include "secoc/secoc_port.hpp"
 
-// CppUTest last: its leak-detection macros redefine new.
-#include "CppUTest/TestHarness.h"
+// Last: it includes CppUTest, whose leak-detection macros redefine new.
+#include "mission_run.hpp"
 
 using namespace fleet;
 using namespace fleet::sim;
@@ -34,12 +34,7 @@ namespace {
 
 using Injection = std::vector<std::pair<int, hal::CanFrame>>;
 
-Scenario ci_small() {
-    Scenario s;
-    std::string error;
-    CHECK_TEXT(load_scenario(std::string(FLEET_SCENARIO_DIR) + "/ci_small.json", s, error), error.c_str());
-    return s;
-}
+Scenario ci_small() { return fleet::test::scenario_file("ci_small.json"); }
 
 core::SecOcKey mission_key() {
     core::SecOcKey k{};
@@ -62,9 +57,7 @@ Outcome run_mission(const std::string& tag, bool secoc, const Injection& inject 
     opt.secoc = secoc;
     opt.secoc_key = mission_key();
     opt.bus_tap = tap;
-    InProcessMission m(ci_small(), opt);
-    std::string error;
-    CHECK_TEXT(m.run(o.result, error), error.c_str());
+    o.result = fleet::test::run_inproc(ci_small(), opt);
     return o;
 }
 
