@@ -14,7 +14,6 @@ fleet_monitor --replay writes).
 """
 import math
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -28,106 +27,17 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
 
 from mission_data import MissionInputError, load_mission
+from mission_formulas import FIGURES, FORMULAS
+from mission_summary import write_summary
+from mission_traces import final_targets, nearest_tick, obstacle_gaps, planning_rows, rows_by_agent, snapshot
 
 DPI = 100
 GRID_STEP_M = 0.25
 UAV_GREEN, CENTROID_ORANGE, SIGNAL_RED, OBSTACLE_GREY = "#1a9641", "#f28e2b", "#b2182b", "#7f7f7f"
 TARGET_PURPLE = "#6a3d9a"
-SNAPSHOT_TOLERANCE_S = 1.0
 FIRMWARE_GRID_CELLS = 100   # the UAV node's DensityTable<100>: 1 m cells over the 100 m side
 DIP_LABELS = 3              # phi3: the UGVs with the deepest margin dips get labelled
 DIP_RECOVERY_M = 0.5        # how far the margin must rise again after a low point to be a dip
-REASON_TEXT = {"inside_obstacle": "the original lies inside an obstacle",
-               "inside_margin": "the original lies within an obstacle's safety margin",
-               "moving_track": "the original lies on a moving obstacle's track"}
-FIGURES = {"fig2": ("fig2_voronoi.png", "Fig. 2 — Voronoi cells at t = 0, t_c/2, t_c"),
-           "fig2_3d": ("fig2_density_3d.png", "Fig. 2 (3-D) — density φ(q) and the UAVs at t_c"),
-           "fig3": ("fig3_trajectories.png", "Fig. 3 — UAV and centroid trajectories"),
-           "fig4": ("fig4_ugv_paths.png", "Fig. 4 — environment and UGV paths"),
-           "fig5": ("fig5_robustness.png", "Fig. 5 — robustness of φ1–φ4")}
-
-
-@dataclass
-class Formula:
-    title: str
-    meaning: str
-    agent_kind: str
-    bound: str   # the aggregate's bound drawn: "lower" for Eventually, "upper" for Always
-    scale: str
-    instantaneous: bool = False  # per-agent rows hold the body's value now, not a running bound
-
-
-FORMULAS = {
-    "phi1": Formula("φ1 signal coverage",
-                    "every signal has a UAV within 3σ of it at some time in [0, t_c]",
-                    "signal", "lower", "linear"),
-    "phi2": Formula("φ2 UAV convergence",
-                    "every UAV comes within ε of its Voronoi centroid at some time in [0, t_c]",
-                    "UAV", "lower", "symlog"),
-    "phi3": Formula("φ3 obstacle avoidance",
-                    "no UGV is inside an obstacle at any time in [t_c, t_f]",
-                    "UGV", "upper", "linear", instantaneous=True),
-    "phi4": Formula("φ4 target reaching",
-                    "every UGV comes within ε of its target x* at some time in [t_c, t_f]",
-                    "UGV", "lower", "symlog"),
-}
-
-
-# ----------------------------------------------------------------------------- trace helpers
-
-def rows_by_agent(table, key):
-    """{agent id: row indices sorted by time}."""
-    order = np.argsort(table["t_s"], kind="stable")
-    ids = table[key][order]
-    return {int(a): order[ids == a] for a in np.unique(ids)}
-
-
-def nearest_tick(table, t):
-    """The time in the table closest to t."""
-    times = np.unique(table["t_s"])
-    return float(times[np.argmin(np.abs(times - t))])
-
-
-def snapshot(table, key, t):
-    """Per agent, its row closest to t (agents without one within SNAPSHOT_TOLERANCE_S are left
-    out), and the tick closest to t."""
-    rows = [r[np.argmin(np.abs(table["t_s"][r] - t))] for r in rows_by_agent(table, key).values()]
-    rows = np.array([r for r in rows if abs(table["t_s"][r] - t) <= SNAPSHOT_TOLERANCE_S], int)
-    return rows, nearest_tick(table, t)
-
-
-def final_targets(ugv):
-    """{UGV id: (x*, y*)}: the last finite target each UGV received."""
-    targets = {}
-    for agent, rows in rows_by_agent(ugv, "ugv").items():
-        finite = rows[np.isfinite(ugv["target_x_m"][rows]) & np.isfinite(ugv["target_y_m"][rows])]
-        if len(finite):
-            targets[agent] = (ugv["target_x_m"][finite[-1]], ugv["target_y_m"][finite[-1]])
-    return targets
-
-
-def planning_rows(scenario, ugv, rows):
-    """Those of the rows with t in [t_c, t_f], the path-planning phase."""
-    t = ugv["t_s"][rows]
-    return rows[(t >= scenario.t_c_s) & (t <= scenario.t_f_s)]
-
-
-def obstacle_gaps(scenario, ugv, rows):
-    """Distance from the UGV of each row to each obstacle's boundary (obstacle x row)."""
-    t = ugv["t_s"][rows]
-    return np.array([np.hypot(ugv["x_m"][rows] - ox, ugv["y_m"][rows] - oy) - o.r
-                     for o in scenario.obstacles for ox, oy in [o.centre_at(t)]])
-
-
-def obstacle_clearance(scenario, ugv):
-    """(clearance, row, obstacle index) of the closest approach of a UGV to an obstacle boundary
-    over [t_c, t_f]; None without obstacles or rows in that window."""
-    rows = planning_rows(scenario, ugv, np.arange(len(ugv["t_s"])))
-    if not scenario.obstacles or not len(rows):
-        return None
-    gaps = obstacle_gaps(scenario, ugv, rows)
-    k, j = np.unravel_index(np.argmin(gaps), gaps.shape)
-    return float(gaps[k, j]), int(rows[j]), int(k)
 
 
 # ----------------------------------------------------------------------------- drawing helpers
@@ -579,127 +489,6 @@ def figure5(mission, out_dir):
                Line2D([], [], color="0.4", lw=0.8, ls=":", label="t_c")]
     save(fig, strip, out_dir, "fig5", "Fig. 5 — Online SaSTL robustness of φ1–φ4 over time",
          handles)
-
-
-# ----------------------------------------------------------------------------- summary.md
-
-def significant(value):
-    if math.isnan(value):
-        return "n/a"
-    if math.isinf(value):
-        return "+inf" if value > 0 else "-inf"
-    return f"{value:#.4g}"
-
-
-def agent_name(formula, agent):
-    if agent < 0:
-        return "—"
-    return f"{FORMULAS[formula].agent_kind if formula in FORMULAS else 'agent'} {agent}"
-
-
-def report_table(report):
-    lines = ["| formula | robustness | verdict | deciding agent | decided at |",
-             "|---|---:|---|---|---:|"]
-    for n in range(len(report["formula"])):
-        name, decided = report["formula"][n], report["decided_at_s"][n]
-        lines.append(f"| {name} | {significant(report['robustness'][n])} | "
-                     f"{report['verdict'][n]} | {agent_name(name, int(report['agent'][n]))} | "
-                     f"{'—' if math.isnan(decided) else f'{decided:g} s'} |")
-    return lines
-
-
-def safety_lines(mission):
-    ugv, s = mission.ugv, mission.scenario
-    closest = obstacle_clearance(s, ugv)
-    if closest is None:
-        clearance = ("- Minimum obstacle clearance: n/a "
-                     "(no obstacles or no UGV rows in [t_c, t_f]).")
-    else:
-        gap, row, k = closest
-        clearance = (f"- Minimum obstacle clearance over [t_c, t_f]: **{gap:.4g} m** "
-                     f"(UGV {ugv['ugv'][row]}, obstacle o{k}, t = {ugv['t_s'][row]:g} s).")
-    finite = np.flatnonzero(np.isfinite(ugv["slack"]))
-    if not len(finite):
-        return [clearance, "- Maximum QP slack: n/a (no slack values)."]
-    row = finite[np.argmax(ugv["slack"][finite])]
-    return [clearance, f"- Maximum QP slack δ: **{ugv['slack'][row]:.4g}** "
-                       f"(UGV {ugv['ugv'][row]}, t = {ugv['t_s'][row]:g} s)."]
-
-
-def correction_lines(corrections):
-    """The table of target corrections, in time order."""
-    count = len(corrections["ugv"])
-    if not count:
-        return ["None (no `target_corrections.csv`, or no rows in it)."]
-    lines = [f"{count} target correction{'s' if count > 1 else ''}:", "",
-             "| t | UGV | original x* [m] | corrected x* [m] | moved by | reason |",
-             "|---:|---|---|---|---:|---|"]
-    c = corrections
-    for n in np.argsort(c["t_s"], kind="stable"):
-        shift = math.hypot(c["corrected_x_m"][n] - c["original_x_m"][n],
-                           c["corrected_y_m"][n] - c["original_y_m"][n])
-        lines.append(f"| {c['t_s'][n]:g} s | UGV {c['ugv'][n]} | "
-                     f"({c['original_x_m'][n]:.2f}, {c['original_y_m'][n]:.2f}) | "
-                     f"({c['corrected_x_m'][n]:.2f}, {c['corrected_y_m'][n]:.2f}) | "
-                     f"{shift:.2f} m | {c['reason'][n]}: {REASON_TEXT[c['reason'][n]]} |")
-    return lines
-
-
-def stream_gaps(robustness):
-    """Per formula, its aggregate rows (agent -1) in time order: (rows, usual step, gaps, doubled).
-    A gap is a step over 1.5 usual steps (rows the monitor published but the bus lost, or a
-    monitor that fell behind); a doubled tick is a time that has two rows."""
-    t = np.asarray(robustness["t_s"], dtype=float)
-    names = np.asarray(robustness["formula"])
-    aggregate = np.asarray(robustness["agent"]) == -1
-    out = {}
-    for name in dict.fromkeys(names[aggregate]):
-        ts = np.sort(t[aggregate & (names == name)])
-        steps = np.diff(ts)
-        positive = steps[steps > 1e-9]
-        usual = float(np.median(positive)) if len(positive) else None
-        gaps = [] if usual is None else [(ts[i], steps[i]) for i in np.flatnonzero(steps > 1.5 * usual)]
-        out[name] = (len(ts), usual, gaps, ts[1:][steps <= 1e-9])
-    return out
-
-
-def stream_lines(robustness):
-    lines = []
-    for name, (rows, usual, gaps, doubled) in stream_gaps(robustness).items():
-        every = f"every {usual:g} s" if usual else "no step"
-        text = f"- {name}: {rows} rows, {every}; "
-        if not len(gaps) and not len(doubled):
-            lines.append(text + "no gaps, no doubled ticks.")
-            continue
-        shown = ", ".join(f"after t = {a:g} s ({d:g} s)" for a, d in gaps[:5])
-        more = f" and {len(gaps) - 5} more" if len(gaps) > 5 else ""
-        text += f"**{len(gaps)} gap{'s' if len(gaps) != 1 else ''}**{': ' + shown + more if gaps else ''}; "
-        shown = ", ".join(f"{x:g} s" for x in doubled[:5])
-        text += f"**{len(doubled)} doubled tick{'s' if len(doubled) != 1 else ''}**{' (t = ' + shown + ')' if len(doubled) else ''}."
-        lines.append(text)
-    return lines or ["- no aggregate rows."]
-
-
-def write_summary(mission, out_dir):
-    s = mission.scenario
-    uavs, ugvs = len(np.unique(mission.uav["uav"])), len(np.unique(mission.ugv["ugv"]))
-    lines = [f"# Mission “{s.name}” — seed {s.seed}", "",
-             f"{uavs} UAVs, {ugvs} UGVs, {len(s.signals)} signals, "
-             f"{len(s.obstacles)} obstacles; t_c = {s.t_c_s:g} s, t_f = {s.t_f_s:g} s, "
-             f"ε = {s.epsilon_m:g} m, r_s = {s.sensing_radius_m:g} m.", "",
-             "## Final monitor report", "", *report_table(mission.report), ""]
-    lines += [f"- **{name}**: {f.meaning}." for name, f in FORMULAS.items()]
-    others = [n for n in dict.fromkeys(mission.report["formula"]) if n not in FORMULAS]
-    if others:
-        lines.append(f"- **{', '.join(others)}**: not one of the paper's φ1–φ4; "
-                     "reported as the monitor gives it, not plotted.")
-    lines += ["", "## UGV safety", "", *safety_lines(mission), "",
-              "## Target corrections", "", *correction_lines(mission.corrections), "",
-              "## Monitor stream (robustness.csv)", "", *stream_lines(mission.robustness), "",
-              "## Figures", ""]
-    for file, caption in FIGURES.values():
-        lines += [f"![{caption}]({file})", ""]
-    (Path(out_dir) / "summary.md").write_text("\n".join(lines))
 
 
 def main(argv):
