@@ -71,3 +71,7 @@ set_tests_properties(mission_monte_carlo_floors_checker PROPERTIES LABELS "missi
 fleet_add_cpputest(test_advice_from_engine MISSION LABEL mission
     SOURCES test_advice_from_engine.cpp
     LIBS fleet_sim_core)
+
+# tools/plots over a synthetic mission: every figure drawn, summary.md complete, bad inputs refused.
+add_test(NAME mission_figures_synthetic COMMAND ${PROJECT_SOURCE_DIR}/tools/plots/test_mission_figures.sh)
+set_tests_properties(mission_figures_synthetic PROPERTIES LABELS "mission" TIMEOUT 300)
