@@ -1,11 +1,12 @@
-# fleet_host_tool(<name> <out_var> SOURCES <file>... [INCLUDES <dir>...])
+# fleet_host_tool(<name> <out_var> SOURCES <file>... [INCLUDES <dir>...] [HEADERS <file>...])
 # Sets <out_var> to the path of a build-time generator program (tools/<name>). In a host build
 # it is the CMake target <name>; in a cross build the same sources are compiled with the host
-# compiler (FLEET_HOST_CXX) into host_tools/<name> (custom target fleet_host_<name>).
+# compiler (FLEET_HOST_CXX) into host_tools/<name> (custom target fleet_host_<name>), rebuilt
+# when a source or one of HEADERS changes.
 set(FLEET_HOST_CXX c++ CACHE STRING "Host C++ compiler for build-time tools of cross builds")
 
 function(fleet_host_tool name out_var)
-    cmake_parse_arguments(ARG "" "" "SOURCES;INCLUDES" ${ARGN})
+    cmake_parse_arguments(ARG "" "" "SOURCES;INCLUDES;HEADERS" ${ARGN})
     if(NOT CMAKE_CROSSCOMPILING)
         set(${out_var} $<TARGET_FILE:${name}> PARENT_SCOPE)
         return()
@@ -16,7 +17,7 @@ function(fleet_host_tool name out_var)
         add_custom_command(OUTPUT ${tool}
             COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/host_tools
             COMMAND ${FLEET_HOST_CXX} -std=c++17 -O1 ${include_flags} ${ARG_SOURCES} -o ${tool}
-            DEPENDS ${ARG_SOURCES}
+            DEPENDS ${ARG_SOURCES} ${ARG_HEADERS}
             COMMENT "Building the host tool ${name}")
         add_custom_target(fleet_host_${name} DEPENDS ${tool})
     endif()

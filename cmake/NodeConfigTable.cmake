@@ -16,7 +16,10 @@ function(fleet_node_config_table out)
     # The node headers see the generated codecs and Eigen (the planner's types).
     get_target_property(codec_includes fleet_can_codecs INTERFACE_INCLUDE_DIRECTORIES)
     get_target_property(eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-    fleet_host_tool(node_config_table tool SOURCES ${FLEET_NODE_CONFIG_TABLE_SOURCES}
+    # The mapping and the config structs it fills: a change rebuilds the tool and the header.
+    file(GLOB_RECURSE headers ${PROJECT_SOURCE_DIR}/firmware/*.hpp ${PROJECT_SOURCE_DIR}/sim_host/scenario/*.hpp)
+    list(APPEND headers ${PROJECT_SOURCE_DIR}/sim_host/apps/node_params.hpp)
+    fleet_host_tool(node_config_table tool SOURCES ${FLEET_NODE_CONFIG_TABLE_SOURCES} HEADERS ${headers}
         INCLUDES ${PROJECT_SOURCE_DIR}/firmware ${PROJECT_SOURCE_DIR}/sim_host ${PROJECT_SOURCE_DIR}/hal/include
             ${codec_includes} ${eigen_includes})
     fleet_host_tool_dependency(node_config_table deps)

@@ -17,7 +17,8 @@ set(FLEET_SPEC_TABLE_SOURCES
 
 function(fleet_spec_table out)
     cmake_parse_arguments(ARG "" "SPEC;PERIOD_S;SCENARIO;SYMBOL" "FORMULAS;CONSTS" ${ARGN})
-    fleet_host_tool(spec_table tool SOURCES ${FLEET_SPEC_TABLE_SOURCES}
+    file(GLOB_RECURSE headers ${PROJECT_SOURCE_DIR}/firmware/monitor/*.hpp ${PROJECT_SOURCE_DIR}/sim_host/scenario/*.hpp)
+    fleet_host_tool(spec_table tool SOURCES ${FLEET_SPEC_TABLE_SOURCES} HEADERS ${headers}
         INCLUDES ${PROJECT_SOURCE_DIR}/firmware ${PROJECT_SOURCE_DIR}/sim_host)
     fleet_host_tool_dependency(spec_table deps)
     set(args --spec ${ARG_SPEC} --out ${out})
