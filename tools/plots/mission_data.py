@@ -8,13 +8,28 @@ The column lists below are the file formats; make_synthetic_mission.py writes th
 import csv
 import json
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-VERDICTS = ("open", "satisfied", "violated", "unknown")
-CORRECTION_REASONS = ("inside_obstacle", "inside_margin", "moving_track")
+CAN_PLAN = Path(__file__).resolve().parents[2] / "can_dbc" / "fleet.dbc"
+
+
+def dbc_value_names(signal):
+    """A signal's value table in the CAN plan (can_dbc/fleet.dbc), names in code order: the words
+    the simulator writes into the CSV files come from the same tables (fleet_can value_name)."""
+    for line in CAN_PLAN.read_text().splitlines():
+        m = re.match(rf"VAL_ \d+ {signal} (.*);", line)
+        if m:
+            pairs = sorted((int(code), name) for code, name in re.findall(r'(\d+) "([^"]*)"', m.group(1)))
+            return tuple(name for _code, name in pairs)
+    raise RuntimeError(f"{CAN_PLAN}: no value table for {signal}")
+
+
+VERDICTS = dbc_value_names("Verdict")
+CORRECTION_REASONS = tuple(n for n in dbc_value_names("Reason") if n != "none")  # a correction has one
 CHOICES = {"verdict": VERDICTS, "reason": CORRECTION_REASONS}
 
 # Column kinds: "finite" a finite number, "optional" a finite number or empty/nan,
