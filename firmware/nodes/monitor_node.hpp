@@ -23,6 +23,7 @@
 //   MON_Members_f  every 5th tick, up to three member values of formula f, in rotation;
 //   MON_Status     last (the time master waits for it, docs/design.md §6).
 // On the SYNC that ends the mission it closes the trace and sends one MON_Verdict per formula.
+#include <cstddef>
 #include <cstdint>
 
 #include "core/codec_status.hpp"
@@ -40,6 +41,7 @@
 #include "guidance/target_check.hpp"
 #include "nodes/frame_tx.hpp"
 #include "nodes/handoff_target.hpp"
+#include "nodes/route_filters.hpp"
 #include "nodes/sync_gate.hpp"
 
 namespace fleet::nodes {
@@ -103,6 +105,13 @@ public:
     /// repeat it every 10 ticks, each repetition missing with p = 0.12: 5 in a row, 2.5e-5 per UGV.
     /// The sample meanwhile carries a far target, so phi4 cannot count a fake "reached".
     static constexpr std::uint32_t kTargetWaitTicks = 45;
+
+    static constexpr std::size_t kFilterCount = can::kMonitorReceivesCount;
+    /// Acceptance filters for the monitor's port (kFilterCount entries): the families it decodes,
+    /// from the CAN plan's routes, so every frame it is handed is checked and counted.
+    static void acceptance_filters(hal::CanFilter* out) {
+        route_filters(can::kMonitorReceives, can::kMonitorReceivesCount, 0, out);
+    }
 
     /// `spec` and `cells` (the engine's state, `cell_count` of them) must outlive the node.
     /// begin_status() tells whether the engine accepted the spec in those cells.

@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
     hal::CanPort& wire = sim::fault_port_for(port, clock, faults, fault_port);  // what the monitor receives
     std::unique_ptr<secoc::SecOcPort> secoc_port;
     hal::CanPort& bus = sim::secoc_port_for(wire, secoc, secoc_port);
+    hal::CanFilter filters[nodes::MonitorNode::kFilterCount];
+    nodes::MonitorNode::acceptance_filters(filters);
+    bus.set_filters(filters, nodes::MonitorNode::kFilterCount);  // through SecOC: it adds the authenticators
     std::vector<monitor::Cell> cells(nodes::MonitorNode::kHostCells);
     auto node = std::make_unique<nodes::MonitorNode>(sim::monitor_config(s), *spec, bus, step_clock, cells.data(),
                                                      nodes::MonitorNode::kHostCells);

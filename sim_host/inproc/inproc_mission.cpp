@@ -151,8 +151,11 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
     if (!options_.spec_path.empty()) {
         spec_ = std::make_unique<monitor::CompiledSpec>();
         if (!load_mission_spec(options_.spec_path, scenario_, *spec_, formula_names_, error)) return false;
-        monitor_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);  // hears everything
+        monitor_port_ = std::make_unique<hal::loopback::LoopbackPort>(*bus_);
         monitor_node_port_ = &node_port(*monitor_port_);
+        hal::CanFilter mf[nodes::MonitorNode::kFilterCount];
+        nodes::MonitorNode::acceptance_filters(mf);
+        monitor_node_port_->set_filters(mf, nodes::MonitorNode::kFilterCount);
         monitor_cells_.assign(nodes::MonitorNode::kHostCells, monitor::Cell{});
         monitor_ = std::make_unique<nodes::MonitorNode>(monitor_config(scenario_), *spec_, *monitor_node_port_, *cpu_clock_,
                                                         monitor_cells_.data(), nodes::MonitorNode::kHostCells);

@@ -1,7 +1,8 @@
 // Faults counted at both ends: the loopback bus counts what it injected into each port's
 // deliveries, the node behind the port what it rejected. A single flipped bit always fails the
-// E2E CRC-8, so for a node that decodes every frame its filters accept, corrupted deliveries and
-// bad-CRC rejects must be equal, one for one; the per-port counts add up to the bus's.
+// E2E CRC-8, so for a node that decodes every frame its filters accept (the vehicles and the
+// monitor), corrupted deliveries and bad-CRC rejects must be equal, one for one; the per-port
+// counts add up to the bus's.
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -16,7 +17,7 @@ using namespace fleet::sim;
 
 TEST_GROUP(FaultAccounting){};
 
-TEST(FaultAccounting, EveryCorruptedDeliveryToAVehicleIsOneBadCrcReject) {
+TEST(FaultAccounting, EveryCorruptedDeliveryToANodeIsOneBadCrcReject) {
     Scenario s;
     std::string error;
     CHECK_TEXT(load_scenario(std::string(FLEET_SCENARIO_DIR) + "/ci_small.json", s, error), error.c_str());
@@ -40,12 +41,12 @@ TEST(FaultAccounting, EveryCorruptedDeliveryToAVehicleIsOneBadCrcReject) {
         lost += f.injected.lost;
         duplicated += f.injected.duplicated;
         corrupted_copies += f.injected.corrupted;
-        const bool vehicle = f.receiver.rfind("uav", 0) == 0 || f.receiver.rfind("ugv", 0) == 0;
-        if (vehicle) {
+        if (f.receiver != "sim") {
             CHECK_TEXT(f.injected.corrupted > 10, f.receiver.c_str());
             LONGS_EQUAL_TEXT(f.injected.corrupted, f.rejected_bad_crc, f.receiver.c_str());
         } else {
-            // The monitor and the simulator accept frames they do not decode: at most as many rejects.
+            // The simulator's port takes every frame (it writes the bus log in-process) and
+            // decodes only what it uses: at most as many rejects.
             CHECK_TEXT(f.rejected_bad_crc <= f.injected.corrupted, f.receiver.c_str());
         }
     }
