@@ -137,10 +137,18 @@ bool any_output_differs(const Outcome& a, const Outcome& b) {
     return false;
 }
 
-/// Ports of the in-process mission that hear frame f (their acceptance filters; the simulator
-/// and the monitor hear everything).
+/// Ports of the in-process mission that hear frame f (the nodes' and the monitor's acceptance
+/// filters; the simulator hears everything).
 int receivers(const Scenario& s, const hal::CanFrame& f) {
-    int n = 2;
+    int n = 1;  // the simulator's port takes every frame
+    hal::CanFilter mon[nodes::MonitorNode::kFilterCount];
+    nodes::MonitorNode::acceptance_filters(mon);
+    for (const hal::CanFilter& x : mon) {
+        if (hal::filter_accepts(x, f)) {
+            ++n;
+            break;
+        }
+    }
     for (int i = 0; i < s.uavs; ++i) {
         hal::CanFilter flt[nodes::UavNode<100>::kFilterCount];
         nodes::UavNode<100>::acceptance_filters(static_cast<std::uint8_t>(i), flt);
