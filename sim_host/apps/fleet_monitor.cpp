@@ -81,6 +81,19 @@ int main(int argc, char** argv) {
         if (st == hal::CanStatus::Ok) loop.step(f, [&] { node->on_frame(f); });
     }
     port.flush();  // the final report
+    // The time master repeats the end while a verdict has not reached it (a lost MON_Verdict):
+    // each repeat is answered with the verdicts again, until 2 s pass without one.
+    unsigned repeats_answered = 0;
+    for (hal::TimeNs quiet_until = clock.now_ns() + 2 * hal::kNsPerS; !fleet::sim::stop_requested();) {
+        const hal::CanStatus st = bus.receive_until(f, quiet_until);
+        if (st == hal::CanStatus::Timeout) break;
+        if (st != hal::CanStatus::Ok || f.extended || f.id != can::SimSync::kBaseId) continue;
+        node->on_frame(f);
+        port.flush();
+        ++repeats_answered;
+        quiet_until = clock.now_ns() + 2 * hal::kNsPerS;
+    }
+    if (repeats_answered > 0) std::printf("fleet_monitor: %u SYNC frame(s) heard after the report, each answered with the verdicts\n", repeats_answered);
     if (!loop.finish()) return 2;
     for (std::uint8_t k = 0; k < node->engine().formula_count(); ++k) {
         sim::print_formula_outcome("fleet_monitor", *node, k, names[k]);
