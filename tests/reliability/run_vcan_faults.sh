@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Faults on the vcan bus (inside User-Mode Linux where the kernel lacks vcan), two missions:
 #   run_vcan_faults.sh BIN_DIR SCENARIO WORK
-# SCENARIO is shortened (t_c 20 s, t_f 40 s) with a 250 ms lockstep timeout: each lost setpoint
-# or SYNC costs the time master one timeout.
+# SCENARIO is shortened (t_c 20 s, t_f 40 s); A runs with a 250 ms lockstep timeout, since each
+# lost setpoint or SYNC costs the time master one timeout.
 # A. Every process injects seeded loss, corruption, duplication, delay and reordering into what
 #    it receives (tools/mission_on_bus --faults); UGV 1 is SIGKILLed 3 s in and restarted by its
 #    supervisor (--restart); UGV 2 hangs (SIGSTOP) 6 s in and continues 2 s later. Checked: every
@@ -17,11 +17,15 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 bin=$1 scenario=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
-/usr/bin/python3 - "$scenario" "$work/faults_scenario.json" <<'PY'
+/usr/bin/python3 - "$scenario" "$work/faults_scenario.json" "$work/flood_scenario.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
-s.update(name="ci-faults", t_c_s=20, t_f_s=40, node_timeout_ms=250)
+s.update(name="ci-faults", t_c_s=20, t_f_s=40)
 s["description"] = "ci_small, shortened, for faults over vcan (tests/reliability/run_vcan_faults.sh)"
+# B compares with the in-process run, so a slow answer must not count as missing: the default
+# timeout. A loses frames on purpose and waits for each lost one: a short timeout.
+json.dump(s, open(sys.argv[3], "w"), indent=1)
+s["node_timeout_ms"] = 250
 json.dump(s, open(sys.argv[2], "w"), indent=1)
 PY
 faults=loss=0.02,corrupt=0.01,duplicate=0.01,delay=0.02,delay_max_ms=2,reorder=0.01,seed=3
@@ -100,11 +104,11 @@ sys.exit(1 if bad else 0)
 PY
 
 echo "== B: no faults, --flood 3:5"
-"$root/tools/vcan" -- "$root/tools/mission_on_bus" "$bin" "$work/faults_scenario.json" "$work/flood" vcan0 \
+"$root/tools/vcan" -- "$root/tools/mission_on_bus" "$bin" "$work/flood_scenario.json" "$work/flood" vcan0 \
     --flood 3:5 > "$work/flood.log" 2>&1
 rc=$?
 tail -n 4 "$work/flood.log"
-"$bin/fleet_mission_inproc" --scenario "$work/faults_scenario.json" --out "$work/inproc" > /dev/null || fail=1
+"$bin/fleet_mission_inproc" --scenario "$work/flood_scenario.json" --out "$work/inproc" > /dev/null || fail=1
 grep -q "flooding vcan0" "$work/flood.log" || { echo "FAIL: B: the flood did not run"; fail=1; }
 [ $rc -eq 0 ] || { echo "FAIL: B: mission exit $rc"; fail=1; }
 for f in uav_trace.csv ugv_trace.csv robustness.csv report.csv; do
