@@ -302,7 +302,10 @@ class CallGraph:
     def _section_pointers(self, name):
         if not any(s.name == name for s in self.sections):
             return set()
-        data = section_bytes(self.tc, self.elf, name)
+        return self._function_pointers_in(section_bytes(self.tc, self.elf, name))
+
+    def _function_pointers_in(self, data):
+        """Entry addresses of the functions the aligned 32-bit words of data point at."""
         out = set()
         for i in range(0, len(data) - 3, 4):
             w = int.from_bytes(data[i:i + 4], "little")
@@ -331,12 +334,7 @@ class CallGraph:
             cls = d[len("vtable for "):] if d.startswith("vtable for ") else d
             if not fnmatch.fnmatchcase(cls, class_glob):
                 continue
-            data = self._bytes_at(s.value, s.size)
-            for i in range(0, len(data) - 3, 4):
-                w = int.from_bytes(data[i:i + 4], "little")
-                g = self.func_at(w) if w else None
-                if g is not None and g.addr == w & ~1:
-                    out.add(g.addr)
+            out |= self._function_pointers_in(self._bytes_at(s.value, s.size))
         return out
 
     def demangled_object(self, name):
