@@ -78,10 +78,19 @@ if "restart 1" not in ugv1 or not joins:
 elif not lost or not back:
     bad.append("ugv 1's loss or rejoin not reported by the time master")
 else:
-    if int(lost[0][1]) != 3:
-        bad.append(f"ugv 1 declared lost after {lost[0][1]} silent ticks, want 3")
-    rejoin, first = int(back[-1][0]), joins[-1]
-    print(f"ugv 1: declared lost at tick {lost[0][0]}, restarted process first heard tick {first}, answered again at tick {rejoin}")
+    # Random loss can declare UGV 1 lost at other times too: the kill's events are the last
+    # declaration before its restart first heard a SYNC and the first rejoin after it.
+    first = joins[-1]
+    before = [e for e in lost if int(e[0]) <= first]
+    after = [int(t) for t, _ in back if int(t) >= first]
+    if not before or not after:
+        bad.append(f"ugv 1: no loss before its restart (tick {first}) or no rejoin after it: {lost} {back}")
+        after = [first]
+        before = [("?", "3")]
+    if int(before[-1][1]) != 3:
+        bad.append(f"ugv 1 declared lost after {before[-1][1]} silent ticks, want 3")
+    rejoin = after[0]
+    print(f"ugv 1: declared lost at tick {before[-1][0]}, restarted process first heard tick {first}, answered again at tick {rejoin}")
     if not 0 <= rejoin - first <= 3:
         bad.append(f"ugv 1 rejoined {rejoin - first} ticks after its restart heard its first SYNC, want <= 3")
 # The hang: declared lost after 3 silent ticks, back once continued.
