@@ -79,6 +79,12 @@ public:
     std::uint32_t lost_frames(std::uint8_t instance) const {
         return sequence_[instance < kCapacity ? instance : 0].lost_frames();
     }
+    /// lost_frames summed over every sender.
+    std::uint32_t total_lost_frames() const {
+        std::uint32_t n = 0;
+        for (const AliveCounterRx& rx : sequence_) n += rx.lost_frames();
+        return n;
+    }
     /// Bit i set when vehicle i has delivered at least one frame.
     std::uint64_t received_mask() const { return received_mask_; }
 

@@ -75,6 +75,11 @@ MonitorNode::MonitorNode(const MonitorNodeConfig& config, const monitor::Compile
     }
 }
 
+std::uint32_t MonitorNode::lost_frames() const {
+    return sync_in_.total_lost_frames() + uav_in_.total_lost_frames() + ugv_in_.total_lost_frames() +
+           centroid_in_.total_lost_frames() + handoff_in_.total_lost_frames();
+}
+
 void MonitorNode::on_frame(const hal::CanFrame& f) {
     if (sync_in_.owns(f)) {
         if (sync_gate_.offer(sync_in_, f, rejects_)) on_sync(sync_in_.latest(0));

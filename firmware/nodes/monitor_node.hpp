@@ -123,6 +123,9 @@ public:
     monitor::EngineStatus begin_status() const { return begin_status_; }
     const monitor::Engine& engine() const { return engine_; }
     const core::RejectCounters& rejects() const { return rejects_; }
+    /// Frames the alive counters of every inbox found missing (lost or refused before their
+    /// sequence check, e.g. for a bad CRC): the receive side of the fault accounting.
+    std::uint32_t lost_frames() const;
     const MonitorNodeCounters& counters() const { return counters_; }
     const core::StepStats& step_stats() const { return step_stats_; }
     const TxCounters& tx_counters() const { return tx_; }

@@ -46,6 +46,14 @@ void UavNode<N>::acceptance_filters(std::uint8_t uav_index, hal::CanFilter* out)
 }
 
 template <int N>
+std::uint32_t UavNode<N>::lost_frames() const {
+    return sync_in_.total_lost_frames() + states_in_.total_lost_frames() + signal_sense_in_.total_lost_frames() +
+           obstacle_sense_in_.total_lost_frames() + obstacle_motion_in_.total_lost_frames() +
+           signal_det_in_.total_lost_frames() + obstacle_det_in_.total_lost_frames() +
+           obstacle_motion_det_in_.total_lost_frames();
+}
+
+template <int N>
 void UavNode<N>::on_frame(const hal::CanFrame& f) {
     const std::uint8_t self = config_.uav_index;
     if (sync_in_.owns(f)) {

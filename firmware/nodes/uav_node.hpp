@@ -67,6 +67,9 @@ public:
     void on_frame(const hal::CanFrame& frame);
 
     const core::RejectCounters& rejects() const { return rejects_; }
+    /// Frames the alive counters of every inbox found missing (lost or refused before their
+    /// sequence check, e.g. for a bad CRC): the receive side of the fault accounting.
+    std::uint32_t lost_frames() const;
     /// An accepted SYNC ended the mission (SyncGate: fresh, at or after the end tick).
     bool mission_ended() const { return sync_gate_.ended(); }
     const UavNodeCounters& counters() const { return counters_; }

@@ -38,6 +38,12 @@ void UgvNode::acceptance_filters(std::uint8_t ugv_index, hal::CanFilter* out) {
     route_filters(can::kUgvReceives, can::kUgvReceivesCount, ugv_index, out);
 }
 
+std::uint32_t UgvNode::lost_frames() const {
+    return sync_in_.total_lost_frames() + states_in_.total_lost_frames() + handoff_in_.total_lost_frames() +
+           obstacle_in_.total_lost_frames() + motion_in_.total_lost_frames() + advice_in_.total_lost_frames() +
+           target_in_.total_lost_frames();
+}
+
 void UgvNode::on_frame(const hal::CanFrame& f) {
     const std::uint8_t self = config_.ugv_index;
     if (sync_in_.owns(f)) {

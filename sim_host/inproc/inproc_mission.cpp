@@ -217,13 +217,21 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
     if (monitor_) add_rejects(monitor_->rejects());
     add_rejects(core_->rejects());
     const auto receiver = [&result](std::string name, const hal::loopback::LoopbackPort& port,
-                                    const core::RejectCounters& r) {
-        result.receivers.push_back({std::move(name), port.faults_received(), r.count(core::CodecStatus::BadCrc)});
+                                    const core::RejectCounters& r, std::int64_t counted_lost) {
+        result.receivers.push_back({std::move(name), port.faults_received(), port.sequence_gaps(),
+                                    r.count(core::CodecStatus::BadCrc), counted_lost});
     };
-    for (std::size_t i = 0; i < uavs_.size(); ++i) receiver("uav " + std::to_string(i), *uav_ports_[i], uavs_[i]->rejects());
-    for (std::size_t i = 0; i < ugvs_.size(); ++i) receiver("ugv " + std::to_string(i), *ugv_ports_[i], ugvs_[i]->rejects());
-    if (monitor_) receiver("monitor", *monitor_port_, monitor_->rejects());
-    receiver("sim", *sim_port_, core_->rejects());
+    for (std::size_t i = 0; i < uavs_.size(); ++i)
+        receiver("uav " + std::to_string(i), *uav_ports_[i], uavs_[i]->rejects(), uavs_[i]->lost_frames());
+    for (std::size_t i = 0; i < ugvs_.size(); ++i)
+        receiver("ugv " + std::to_string(i), *ugv_ports_[i], ugvs_[i]->rejects(), ugvs_[i]->lost_frames());
+    if (monitor_) receiver("monitor", *monitor_port_, monitor_->rejects(), monitor_->lost_frames());
+    for (const ReceiverFaults& rf : result.receivers) {
+        result.gaps_revealed += rf.gaps.revealed;
+        result.gaps_unrevealable += rf.gaps.head + rf.gaps.tail + rf.gaps.wrapped;
+        result.counted_lost += static_cast<std::uint64_t>(rf.counted_lost);
+    }
+    receiver("sim", *sim_port_, core_->rejects(), -1);
     for (const auto& p : secoc_ports_) {
         const secoc::SecOcCounters& c = p->secoc_counters();
         result.secoc.tx_protected += c.tx_protected;

@@ -61,12 +61,15 @@ struct FormulaOutcome {
 /// A planner slack above this counts as "active": the QP relaxed its CBF row (eq. 22).
 constexpr double kSlackActive = 1e-6;
 
-/// One receiver's faults against what it noticed: each corrupted delivery must be one bad-CRC
-/// reject (a single flipped bit always fails CRC-8) when the receiver decodes all it accepts.
+/// One receiver's faults against what it noticed, when the receiver decodes all it accepts: each
+/// corrupted delivery is one bad-CRC reject (a single flipped bit always fails CRC-8), and each
+/// missing delivery an intact frame came after is one frame its alive counters count lost.
 struct ReceiverFaults {
     std::string receiver;                   ///< "uav 0", "ugv 3", "monitor", "sim"
     hal::loopback::FaultCounts injected;    ///< into its port's deliveries (corrupted: copies count)
+    hal::loopback::SequenceGapCounts gaps;  ///< the same faults as the gaps they left per ID
     std::uint32_t rejected_bad_crc = 0;
+    std::int64_t counted_lost = -1;         ///< the node's alive-counter count; -1 for the simulator
 };
 
 struct MissionResult {
@@ -75,6 +78,10 @@ struct MissionResult {
     std::uint64_t rejected_bad_crc = 0;     ///< frames every node and the simulator refused as corrupted
     std::uint64_t rejected_sequence = 0;    ///< ... as repeated or skipped alive counters (loss, duplicates)
     std::vector<ReceiverFaults> receivers;  ///< per port: the UAVs, the UGVs, the monitor, the simulator
+    /// Over the firmware nodes (receivers without the simulator): gaps the injected faults left
+    /// that an intact frame revealed, those none could (head, tail, 15+ in a row), and what the
+    /// nodes' alive counters counted lost. Exact accounting: counted_lost == gaps_revealed.
+    std::uint64_t gaps_revealed = 0, gaps_unrevealable = 0, counted_lost = 0;
     /// SecOC, summed over every port (zero when off): what was authenticated and what dropped.
     secoc::SecOcCounters secoc;
     double wall_s = 0;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "fleet_can/catalogue.hpp"
+
 namespace fleet::sim {
 
 using core::CodecStatus;
@@ -141,8 +143,12 @@ void SimCore::on_frame(const hal::CanFrame& f, hal::TimeNs t) {
         record_monitor_frame(f);
     } else if (monitor_status_in_.owns(f)) {
         if (monitor_status_in_.offer(f, rejects_) == CodecStatus::Ok) monitor_answered_ = current_tick_;
+    } else if (can::find_family(f.id) != nullptr && !f.extended && f.dlc > 0 &&
+               core::e2e_crc(f.id, f.data, f.dlc) != f.data[0]) {
+        // Everything else (detections, statuses, advice) is for the nodes; the simulator hears it
+        // for the bus log and only checks its CRC, so its bad-CRC count covers all it received.
+        rejects_.accept(CodecStatus::BadCrc, f.id);
     }
-    // Everything else on the bus (detections, statuses, advice) is for the nodes.
 }
 
 void SimCore::record_monitor_frame(const hal::CanFrame& f) {

@@ -103,14 +103,14 @@ std::string fingerprint_of(const std::vector<std::pair<std::string, std::string>
     return hex64(fnv1a64(text));
 }
 
-// ---- Rows: the columns of version 1, written and read in this one order ----------------
+// ---- Rows: the columns of format version kPartialVersion, written and read in this order ----
 const char* const kColumns =
     "set,scenario,mode,seed,phi1_rho,phi1_sat,phi1_unknown,phi2_rho,phi2_sat,phi2_unknown,phi3_rho,phi3_sat,"
     "phi3_unknown,phi4_rho,phi4_sat,phi4_unknown,ticks,wall_s,slack_steps,slack_active_steps,slack_mean,"
     "slack_active_mean,slack_active_fraction,slack_max,cpu_timed,plan_ticks,plan_tick_cpu_mean_ms,"
     "plan_tick_cpu_max_ms,ugv_plan_step_cpu_mean_ms,monitor_plan_tick_cpu_mean_ms,cpu_clock_read_ms,"
     "true_min_clearance_m,missing_frames,nodes_lost_total,faults_lost,faults_corrupted,faults_duplicated,"
-    "rejected_bad_crc,rejected_sequence";
+    "rejected_bad_crc,rejected_sequence,gaps_revealed,gaps_unrevealable,counted_lost";
 
 std::string row_of(const char* set, const Run& r) {
     const MissionResult& m = r.result;
@@ -132,7 +132,7 @@ std::string row_of(const char* set, const Run& r) {
           num(m.ugv_plan_step_cpu_mean_ms), num(m.monitor_plan_tick_cpu_mean_ms), num(m.cpu_clock_read_ms),
           num(m.true_min_clearance_m), num(m.sim.missing_frames), num(std::uint64_t{m.sim.nodes_lost_total}),
           num(m.bus.faults_lost), num(m.bus.faults_corrupted), num(m.bus.faults_duplicated), num(m.rejected_bad_crc),
-          num(m.rejected_sequence)})
+          num(m.rejected_sequence), num(m.gaps_revealed), num(m.gaps_unrevealable), num(m.counted_lost)})
         row += "," + v;
     return row;
 }
@@ -173,7 +173,9 @@ bool run_of(const std::vector<std::string>& f, std::string& set, Run& r, std::st
               parse_double(next(), m.true_min_clearance_m) && parse_u64(next(), m.sim.missing_frames) &&
               parse_u64(next(), nodes_lost) && nodes_lost <= 0xffffffffu && parse_u64(next(), m.bus.faults_lost) &&
               parse_u64(next(), m.bus.faults_corrupted) && parse_u64(next(), m.bus.faults_duplicated) &&
-              parse_u64(next(), m.rejected_bad_crc) && parse_u64(next(), m.rejected_sequence);
+              parse_u64(next(), m.rejected_bad_crc) && parse_u64(next(), m.rejected_sequence) &&
+              parse_u64(next(), m.gaps_revealed) && parse_u64(next(), m.gaps_unrevealable) &&
+              parse_u64(next(), m.counted_lost);
     if (!ok) return fail(f[i - 1].c_str());
     m.sim.nodes_lost_total = static_cast<std::uint32_t>(nodes_lost);
     r.ok = true;
@@ -321,7 +323,7 @@ bool read_partial(const std::string& path_in, Partial& p, std::string& error) {
                 else p.config.emplace_back(key, value);
                 continue;
             }
-            if (line != kColumns) return fail("the columns are not those of format version 1");
+            if (line != kColumns) return fail("the columns are not those of format version " + std::to_string(kPartialVersion));
             columns = true;
             continue;
         }

@@ -11,7 +11,7 @@
 
 namespace fleet::sim::montecarlo {
 
-constexpr int kPartialVersion = 1;
+constexpr int kPartialVersion = 2;  // 2: the loss accounting columns (gaps_revealed, ...)
 constexpr const char* kPartialFile = "partial.csv";  ///< what a run writes into its --out DIR
 
 /// Shard K of N (1 <= K <= N): a contiguous block of each set's seeds 1..count.

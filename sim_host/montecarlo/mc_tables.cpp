@@ -182,7 +182,11 @@ Scales scales_with(const std::array<double, kFormulas>& value_m) {
 /// What the injected faults did over a set of runs: injected vs rejected, lost nodes (faults.md).
 bool report_faults(const std::vector<Run>& runs, const hal::loopback::LoopbackFaults& faults, const std::string& dir) {
     std::uint64_t lost = 0, corrupted = 0, duplicated = 0, bad_crc = 0, sequence = 0, missing = 0, nodes_lost = 0;
+    std::uint64_t revealed = 0, unrevealable = 0, counted = 0;
     for (const Run& r : runs) {
+        revealed += r.result.gaps_revealed;
+        unrevealable += r.result.gaps_unrevealable;
+        counted += r.result.counted_lost;
         lost += r.result.bus.faults_lost;
         corrupted += r.result.bus.faults_corrupted;
         duplicated += r.result.bus.faults_duplicated;
@@ -191,16 +195,23 @@ bool report_faults(const std::vector<Run>& runs, const hal::loopback::LoopbackFa
         missing += r.result.sim.missing_frames;
         nodes_lost += r.result.sim.nodes_lost_total;
     }
-    char text[768];
+    char text[1536];
     std::snprintf(text, sizeof text,
                   "# Faults injected over %zu runs (loss %.3g, corruption %.3g, duplication %.3g per delivery)\n\n"
                   "| deliveries lost | corrupted | duplicated | rejected: bad CRC | rejected: alive counter | "
                   "setpoints missing at the time master | nodes declared lost |\n|---|---|---|---|---|---|---|\n"
-                  "| %llu | %llu | %llu | %llu | %llu | %llu | %llu |\n",
+                  "| %llu | %llu | %llu | %llu | %llu | %llu | %llu |\n\n"
+                  "Loss at the firmware nodes (vehicles and monitor), one for one: of the deliveries the faults "
+                  "took from them (lost or corrupted), %llu left a gap an intact frame on the same ID came "
+                  "after, and the nodes' alive counters counted %llu frames lost (%s); %llu came before the "
+                  "first or after the last frame on their ID (or 15 and more in a row), where no receiver "
+                  "can see them.\n",
                   runs.size(), faults.loss, faults.corrupt, faults.duplicate, static_cast<unsigned long long>(lost),
                   static_cast<unsigned long long>(corrupted), static_cast<unsigned long long>(duplicated),
                   static_cast<unsigned long long>(bad_crc), static_cast<unsigned long long>(sequence),
-                  static_cast<unsigned long long>(missing), static_cast<unsigned long long>(nodes_lost));
+                  static_cast<unsigned long long>(missing), static_cast<unsigned long long>(nodes_lost),
+                  static_cast<unsigned long long>(revealed), static_cast<unsigned long long>(counted),
+                  counted == revealed ? "equal" : "NOT equal", static_cast<unsigned long long>(unrevealable));
     std::FILE* f = open_out(dir + "/faults.md");
     if (f == nullptr) return false;
     std::fputs(text, f);

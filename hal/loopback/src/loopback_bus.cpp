@@ -136,6 +136,7 @@ void LoopbackBus::deliver(const Pending& p, TimeNs delivered_ns) {
         const FaultDecision d = faults_.draw(p.frame);
         FaultCounts& in = port->faults_in_;
         ++in.draws;
+        port->gaps_.record(p.frame, !d.lost && d.corrupt_bit < 0);
         if (d.lost) {
             ++stats_.faults_lost;
             ++in.lost;

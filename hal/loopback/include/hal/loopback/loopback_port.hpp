@@ -13,6 +13,7 @@
 #include "hal/can_port.hpp"
 #include "hal/time.hpp"
 #include "hal/loopback/fault_model.hpp"
+#include "hal/loopback/sequence_gaps.hpp"
 
 namespace hal::loopback {
 
@@ -60,6 +61,9 @@ public:
     /// Faults the bus injected into this port's deliveries (LoopbackBusConfig::faults): what a
     /// node behind it must account for (each corrupted delivery one bad-CRC reject).
     const FaultCounts& faults_received() const { return faults_in_; }
+    /// The same faults as the gaps they leave per ID (sequence_gaps.hpp): `revealed` is what the
+    /// node's alive counters must have counted. Tracked only while the bus injects faults.
+    SequenceGapCounts sequence_gaps() const { return gaps_.counts(); }
 
 private:
     friend class LoopbackBus;
@@ -87,6 +91,7 @@ private:
     TimeNs last_rx_delivery_ns_ = 0;
     CanErrorCounters counters_;
     FaultCounts faults_in_;
+    SequenceGaps gaps_;
 };
 
 }  // namespace hal::loopback
