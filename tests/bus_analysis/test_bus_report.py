@@ -255,6 +255,17 @@ class SecOcOn(unittest.TestCase):
         self.assertIn("SecOC on", self.on.stdout)
         self.assertIn("SecOC on", self.on.markdown)
 
+    def test_secoc_mode_is_judged_against_its_own_limit(self):
+        # docs/design.md §5.6: 0.35 without SecOC, 0.50 with it; an explicit limit still applies.
+        self.assertEqual(self.off.report["settings"]["max_utilisation"], 0.35)
+        self.assertEqual(self.on.report["settings"]["max_utilisation"], 0.50)
+        one_on = self.on.bitrate(1_000_000)
+        self.assertGreater(one_on["utilisation_total"], 0.35)
+        self.assertLessEqual(one_on["utilisation_total"], 0.50)
+        self.assertEqual(self.on.rc, 0, self.on.stdout)
+        strict = ToolRun(["--dbc", str(FLEET_DBC), "--bitrate", "1000000", "--secoc", "--max-utilisation", "0.35"])
+        self.assertEqual(strict.rc, 1, strict.stdout)
+
 
 def bad(body_messages, attributes):
     return HEADER + body_messages + ATTRIBUTE_DEFS + attributes
