@@ -213,20 +213,33 @@ EngineStatus Engine::finish() {
         std::uint32_t longest = 0;
         for (std::uint8_t f = 0; f < spec_->formula_count; ++f) longest = max_u(longest, streams_[roots_[f]].delay);
         const std::uint32_t end = sat_add(last_sample_, longest);
+        // Only streams with outputs left take part in the closing ticks, in their order: one
+        // whose last output is written does nothing in them, and running it anyway was most of
+        // the cost of finishing a spec with one long window (phi4_stay's G[0, t_hold]).
+        std::uint16_t live[kMaxNodes];
+        std::uint16_t live_count = 0;
+        for (std::uint16_t i = 0; i < stream_count_; ++i) {
+            if (outputs_left(streams_[i])) live[live_count++] = i;
+        }
         for (std::uint32_t k = samples_; k <= end && k != kForever; ++k) {
             bool open = false;
-            for (std::uint8_t f = 0; f < spec_->formula_count; ++f) {
-                const Stream& r = streams_[roots_[f]];
-                if (r.next_out <= last_sample_ && r.next_out <= r.need) open = true;
-            }
+            for (std::uint8_t f = 0; f < spec_->formula_count; ++f) open = open || outputs_left(streams_[roots_[f]]);
             if (!open) break;
-            tick(k, nullptr);
+            std::uint16_t kept = 0;
+            for (std::uint16_t j = 0; j < live_count; ++j) {
+                Stream& st = streams_[live[j]];
+                run(st, k, nullptr);
+                if (outputs_left(st)) live[kept++] = live[j];
+            }
+            live_count = kept;
             publish(false);
         }
     }
     publish(false);
     return EngineStatus::Ok;
 }
+
+bool Engine::outputs_left(const Stream& s) const { return s.next_out <= last_sample_ && s.next_out <= s.need; }
 
 void Engine::tick(std::uint32_t k, const Snapshot* snap) {
     for (std::uint16_t i = 0; i < stream_count_; ++i) run(streams_[i], k, snap);
@@ -251,6 +264,10 @@ float& Engine::ring(const Stream& s, std::uint32_t inst, std::uint32_t t) const 
     return arena_.at(s.ring_off + inst * s.ring_len + t % s.ring_len)->f;
 }
 
+Engine::RingRow Engine::ring_row(const Stream& s, std::uint32_t t) const {
+    return RingRow{arena_.at(s.ring_off + t % s.ring_len), s.ring_len};
+}
+
 void Engine::decode(const Stream& s, std::uint32_t inst, LocRef* env) const {
     for (std::uint8_t d = s.depth; d-- > 0;) {
         const SlotLayout& l = layouts_[s.binder[d]];
@@ -269,6 +286,7 @@ void Engine::run(Stream& s, std::uint32_t k, const Snapshot* snap) {
                 return;
             }
             LocRef env[kMaxBinderDepth] = {};
+            const RingRow out = ring_row(s, k);
             for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
                 decode(s, inst, env);
                 float v = instant_.eval(s.ast, env, *snap, index_);
@@ -277,7 +295,7 @@ void Engine::run(Stream& s, std::uint32_t k, const Snapshot* snap) {
                     reports_[s.formula].undefined = true;
                     v = kNegInf;
                 }
-                ring(s, inst, k) = v;
+                out[inst] = v;
             }
             s.next_out = k + 1;
             return;
@@ -286,15 +304,17 @@ void Engine::run(Stream& s, std::uint32_t k, const Snapshot* snap) {
         case Kind::And:
         case Kind::Or: {
             if (!output_time(s, k, t)) return;
-            const Stream& c0 = streams_[s.child[0]];
+            const RingRow a_row = ring_row(streams_[s.child[0]], t);
+            const RingRow b_row = s.kind != Kind::Not ? ring_row(streams_[s.child[1]], t) : a_row;
+            const RingRow out = ring_row(s, t);
             for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
-                const float a = ring(c0, inst, t);
+                const float a = a_row[inst];
                 float v = -a;
                 if (s.kind != Kind::Not) {
-                    const float b = ring(streams_[s.child[1]], inst, t);
+                    const float b = b_row[inst];
                     v = s.kind == Kind::And ? min_f(a, b) : max_f(a, b);
                 }
-                ring(s, inst, t) = v;
+                out[inst] = v;
             }
             s.next_out = t + 1;
             return;
@@ -316,18 +336,20 @@ void Engine::run_temporal(Stream& s, std::uint32_t k) {
         // Samples before a_ticks belong to no window; after need + b to none that is asked for.
         if (in >= n.a_ticks && in <= sat_add(s.need, n.b_ticks)) {
             const std::uint32_t last_start = sat_add(s.need, n.a_ticks);
+            const RingRow in_row = ring_row(c, in);
             for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
                 MonoDeque dq(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
-                if (!dq.push(in, ring(c, inst, in), last_start)) ++window_overflows_;
+                if (!dq.push(in, in_row[inst], last_start)) ++window_overflows_;
             }
         }
         s.next_in = in + 1;
     }
     std::uint32_t t = 0;
     if (!output_time(s, k, t)) return;
+    const RingRow out = ring_row(s, t);
     for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
         MonoDeque dq(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
-        ring(s, inst, t) = dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();  // sup/inf of nothing
+        out[inst] = dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();  // sup/inf of nothing
         dq.drop_before(t + 1 + n.a_ticks);  // eagerly: the front is then the seen part of the next window
     }
     s.next_out = t + 1;
@@ -341,21 +363,23 @@ void Engine::run_until(Stream& s, std::uint32_t k) {
     const Stream& c1 = streams_[s.child[1]];
     std::uint32_t in = 0;
     if (input_time(s, k, in)) {
+        const RingRow r1_row = ring_row(c0, in), r2_row = ring_row(c1, in);
         for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
             Cell* st = arena_.at(s.state_off + inst * s.state_stride);
             UntilWindow w(st, s.window);
             MonoDeque g(st + UntilWindow::cells(s.window), s.gwindow, false);
-            const float r1 = ring(c0, inst, in);
+            const float r1 = r1_row[inst];
             if (in < n.a_ticks) {
                 if (!g.push(in, r1, s.need)) ++window_overflows_;
             } else if (in <= sat_add(s.need, n.b_ticks)) {
-                if (!w.push(r1, ring(c1, inst, in))) ++window_overflows_;
+                if (!w.push(r1, r2_row[inst])) ++window_overflows_;
             }
         }
         s.next_in = in + 1;
     }
     std::uint32_t t = 0;
     if (!output_time(s, k, t)) return;
+    const RingRow out = ring_row(s, t);
     for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
         Cell* st = arena_.at(s.state_off + inst * s.state_stride);
         UntilWindow w(st, s.window);
@@ -364,7 +388,7 @@ void Engine::run_until(Stream& s, std::uint32_t k) {
         g.drop_before(t);
         const float gv = g.empty() ? kPosInf : g.front();
         const float uv = w.empty() ? kNegInf : w.query().r;
-        ring(s, inst, t) = min_f(gv, uv);
+        out[inst] = min_f(gv, uv);
         w.pop();
         g.drop_before(t + 1);
     }
@@ -390,7 +414,8 @@ void Engine::run_count(Stream& s, std::uint32_t k, const Snapshot* snap) {
     }
     std::uint32_t t = 0;
     if (!output_time(s, k, t)) return;
-    const Stream& c = streams_[s.child[0]];
+    const RingRow members = ring_row(streams_[s.child[0]], t);
+    const RingRow out = ring_row(s, t);
     Cell* values = scratch_[s.ast];
     for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
         SlotMask m;
@@ -400,8 +425,9 @@ void Engine::run_count(Stream& s, std::uint32_t k, const Snapshot* snap) {
             m.fill(layout.size());
         }
         std::uint16_t count = 0;
-        for_each_slot(m, [&](SlotIndex slot) { values[count++].f = ring(c, inst * layout.size() + slot, t); });
-        ring(s, inst, t) = count_robustness(static_cast<CountOp>(n.op), n.param, values, count);
+        const std::uint32_t first = inst * layout.size();
+        for_each_slot(m, [&](SlotIndex slot) { values[count++].f = members[first + slot]; });
+        out[inst] = count_robustness(static_cast<CountOp>(n.op), n.param, values, count);
     }
     s.next_out = t + 1;
 }

@@ -166,9 +166,19 @@ private:
     void run_temporal(Stream& s, std::uint32_t k);
     void run_until(Stream& s, std::uint32_t k);
     void run_count(Stream& s, std::uint32_t k, const Snapshot* snap);
+    /// True while s has outputs to give: its next output time is sampled and asked for.
+    bool outputs_left(const Stream& s) const;
     bool output_time(const Stream& s, std::uint32_t k, std::uint32_t& t) const;
     bool input_time(const Stream& s, std::uint32_t k, std::uint32_t& t) const;
     float& ring(const Stream& s, std::uint32_t inst, std::uint32_t t) const;
+    /// One time's outputs of every instance of s (instance i at [i]): the ring slot of t is
+    /// found once, not per instance (a division on the M4F for every value read or written).
+    struct RingRow {
+        Cell* base;
+        std::uint32_t stride;
+        float& operator[](std::uint32_t inst) const { return base[inst * stride].f; }
+    };
+    RingRow ring_row(const Stream& s, std::uint32_t t) const;
     void decode(const Stream& s, std::uint32_t inst, LocRef* env) const;
     /// Z_D recorded for instance `inst` at time t (dynamic domains).
     void load_mask(const Stream& s, const SlotLayout& layout, std::uint32_t inst, std::uint32_t t, SlotMask& m) const;
