@@ -9,10 +9,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
     set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
-# -O1 for CI's short runs (the quickest build); a long campaign may take -DFUZZ_OPT="-O2 -g"
-# (tools/fuzz --opt O2): the same checks, more executions per second.
-set(FUZZ_OPT "-O1 -g" CACHE STRING "optimisation flags of the fuzz build")
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "${FUZZ_OPT}")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g")
 
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "libFuzzer needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
