@@ -39,14 +39,24 @@ Advice AdvicePolicy::step(float rho_m, const AdviceParams& p) {
     float rate = 0.0f;
     if (filled_ >= 2) {
         const std::uint8_t n = filled_;
-        const std::uint8_t oldest = static_cast<std::uint8_t>((head_ + window - n) % window);
-        float sum_t = 0.0f, sum_v = 0.0f, sum_tt = 0.0f, sum_tv = 0.0f;
+        if (n != sums_n_ || p.period_s != sums_period_s_) {
+            sums_n_ = n;
+            sums_period_s_ = p.period_s;
+            sum_t_ = sum_tt_ = 0.0f;
+            for (std::uint8_t i = 0; i < n; ++i) {
+                const float t = static_cast<float>(i) * p.period_s;
+                sum_t_ += t;
+                sum_tt_ += t * t;
+            }
+        }
+        const float sum_t = sum_t_, sum_tt = sum_tt_;
+        std::uint8_t j = static_cast<std::uint8_t>((head_ + window - n) % window);  // the oldest
+        float sum_v = 0.0f, sum_tv = 0.0f;
         for (std::uint8_t i = 0; i < n; ++i) {
             const float t = static_cast<float>(i) * p.period_s;
-            const float v = history_[(oldest + i) % window];
-            sum_t += t;
+            const float v = history_[j];
+            j = static_cast<std::uint8_t>(j + 1u == window ? 0u : j + 1u);
             sum_v += v;
-            sum_tt += t * t;
             sum_tv += t * v;
         }
         const float nf = static_cast<float>(n);

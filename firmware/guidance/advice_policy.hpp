@@ -60,6 +60,11 @@ private:
     std::uint8_t filled_ = 0;
     std::uint8_t head_ = 0;
     std::uint8_t window_ = 0;  ///< trend_ticks the history was filled with
+    // The slope's sums of t and t^2 over t_i = i x period depend only on n and the period: summed
+    // once for the n of a full window (in the order the slope would sum them), not every step.
+    std::uint8_t sums_n_ = 0;  ///< 0: not yet
+    float sums_period_s_ = 0.0f;
+    float sum_t_ = 0.0f, sum_tt_ = 0.0f;
     Advice last_;
 };
 

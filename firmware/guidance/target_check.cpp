@@ -9,10 +9,7 @@ namespace {
 // A point pushed onto a zone's boundary may land a rounding error inside it.
 constexpr float kPlacedToleranceM = 1e-3f;
 
-struct Capsule {
-    float ax, ay, bx, by;  ///< the centre's track: from a (t_from) to b (t_to)
-    float radius;          ///< r_o + clearance
-};
+using Capsule = ClearanceZones::Capsule;
 
 /// Closest point of segment [a, b] to p.
 void closest_on_track(const Capsule& c, float px, float py, float& qx, float& qy) {
@@ -32,26 +29,37 @@ float distance_to_track(const Capsule& c, float px, float py) {
 
 }  // namespace
 
+void build_clearance_zones(const TrackedObstacle* obstacles, std::uint8_t count, float t_from_s, float t_to_s,
+                           float clearance_m, ClearanceZones& out) {
+    if (!(t_to_s >= t_from_s)) t_to_s = t_from_s;
+    out.count = count < ClearanceZones::kMax ? count : ClearanceZones::kMax;
+    for (std::uint8_t k = 0; k < out.count; ++k) {
+        const TrackedObstacle& o = obstacles[k];
+        out.zone[k] = Capsule{o.x_m + o.vel_x_mps * t_from_s, o.y_m + o.vel_y_mps * t_from_s,
+                              o.x_m + o.vel_x_mps * t_to_s,   o.y_m + o.vel_y_mps * t_to_s,
+                              o.radius_m + clearance_m,       o.radius_m};
+    }
+}
+
 TargetCheck check_target(float target_x_m, float target_y_m, const TrackedObstacle* obstacles, std::uint8_t count,
                          float t_from_s, float t_to_s, float clearance_m, float place_extra_m) {
+    ClearanceZones zones;
+    build_clearance_zones(obstacles, count, t_from_s, t_to_s, clearance_m, zones);
+    return check_target(target_x_m, target_y_m, zones, place_extra_m);
+}
+
+TargetCheck check_target(float target_x_m, float target_y_m, const ClearanceZones& zones, float place_extra_m) {
     TargetCheck out;
     out.x_m = target_x_m;
     out.y_m = target_y_m;
-    if (!(t_to_s >= t_from_s)) t_to_s = t_from_s;
-    constexpr std::uint8_t kMax = 32;
-    Capsule zone[kMax];
-    const std::uint8_t n = count < kMax ? count : kMax;
-    for (std::uint8_t k = 0; k < n; ++k) {
-        const TrackedObstacle& o = obstacles[k];
-        zone[k] = Capsule{o.x_m + o.vel_x_mps * t_from_s, o.y_m + o.vel_y_mps * t_from_s,
-                          o.x_m + o.vel_x_mps * t_to_s,   o.y_m + o.vel_y_mps * t_to_s, o.radius_m + clearance_m};
-    }
+    const Capsule* const zone = zones.zone;
+    const std::uint8_t n = zones.count;
     // Verdict: the worst of the obstacles' verdicts at the original target.
     for (std::uint8_t k = 0; k < n; ++k) {
         const Capsule& c = zone[k];
         const float now = std::sqrt((target_x_m - c.ax) * (target_x_m - c.ax) + (target_y_m - c.ay) * (target_y_m - c.ay));
         TargetVerdict v = TargetVerdict::Safe;
-        if (now < obstacles[k].radius_m) v = TargetVerdict::InsideObstacle;
+        if (now < c.obstacle_radius) v = TargetVerdict::InsideObstacle;
         else if (now < c.radius) v = TargetVerdict::InsideMargin;
         else if (distance_to_track(c, target_x_m, target_y_m) < c.radius) v = TargetVerdict::MovingTrack;
         if (v != TargetVerdict::Safe && (out.verdict == TargetVerdict::Safe || v < out.verdict)) out.verdict = v;

@@ -30,9 +30,29 @@ struct TargetCheck {
 
 constexpr std::uint8_t kMaxPushes = 8;
 
-/// clearance_m: r_o + clearance_m is the zone a target must stay out of; the corrected target
-/// is placed place_extra_m further out (e.g. the reach tolerance epsilon, so that every point
-/// within epsilon of it is clear too).
+/// The zones of one check time: per obstacle the capsule its clearance disc sweeps over
+/// [t_from, t_to]. They are the same for every target checked at that time (the monitor checks
+/// all UGVs' targets each tick), so they are built once.
+struct ClearanceZones {
+    static constexpr std::uint8_t kMax = 32;
+    struct Capsule {
+        float ax, ay, bx, by;  ///< the centre's track: from a (t_from) to b (t_to)
+        float radius;          ///< r_o + clearance
+        float obstacle_radius;  ///< r_o
+    };
+    Capsule zone[kMax];
+    std::uint8_t count = 0;  ///< min(obstacles, kMax)
+};
+
+/// clearance_m: r_o + clearance_m is the zone a target must stay out of.
+void build_clearance_zones(const TrackedObstacle* obstacles, std::uint8_t count, float t_from_s, float t_to_s,
+                           float clearance_m, ClearanceZones& out);
+
+/// The corrected target is placed place_extra_m beyond a zone (e.g. the reach tolerance
+/// epsilon, so that every point within epsilon of it is clear too).
+TargetCheck check_target(float target_x_m, float target_y_m, const ClearanceZones& zones, float place_extra_m);
+
+/// Both in one: the zones built for this one target.
 TargetCheck check_target(float target_x_m, float target_y_m, const TrackedObstacle* obstacles, std::uint8_t count,
                          float t_from_s, float t_to_s, float clearance_m, float place_extra_m);
 

@@ -256,6 +256,7 @@ void MonitorNode::check_targets(std::uint32_t tick) {
     // phi3's predicate with clearance at every target, along the obstacles' tracks to t_f.
     const float t_s = static_cast<float>(tick) * tick_period_s_;
     const float margin = config_.advice.base_margin_m + (config_.monitored ? config_.advice.margin_max_m : 0.0f);
+    bool zones_built = false;  // once per tick, and only when a target is checked
     for (std::uint8_t b = 0; b < config_.ugvs && b < kUgvs; ++b) {
         HandoffTarget& target = targets_[b];
         if (!target.has) continue;
@@ -267,9 +268,12 @@ void MonitorNode::check_targets(std::uint32_t tick) {
             m.reason = last_reason_[b];
             if (send(m, target_tx_[b], b)) target_sent_tick_[b] = tick;
         }
-        const guidance::TargetCheck c = guidance::check_target(target.x_m, target.y_m, tracked_, config_.obstacles,
-                                                               t_s, config_.t_f_s, margin + config_.target_clearance_m,
-                                                               config_.reach_epsilon_m);
+        if (!zones_built) {
+            guidance::build_clearance_zones(tracked_, config_.obstacles, t_s, config_.t_f_s,
+                                            margin + config_.target_clearance_m, zones_);
+            zones_built = true;
+        }
+        const guidance::TargetCheck c = guidance::check_target(target.x_m, target.y_m, zones_, config_.reach_epsilon_m);
         if (c.verdict == guidance::TargetVerdict::Safe) continue;
         if (!c.corrected) {
             ++counters_.targets_uncorrectable;

@@ -184,6 +184,7 @@ private:
 
     static constexpr std::uint8_t kUgvs = can::UgvState::kInstances;
     HandoffTarget targets_[kUgvs];  ///< x* per UGV: what phi4 is judged against
+    guidance::ClearanceZones zones_;  ///< the obstacles' zones of this tick's target checks
     std::uint32_t target_sent_tick_[kUgvs] = {};
     std::uint8_t last_reason_[kUgvs] = {};
     guidance::AdvicePolicy policy_[kUgvs];
