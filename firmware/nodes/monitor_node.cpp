@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "nodes/step_status.hpp"
+
 namespace fleet::nodes {
 
 using core::CodecStatus;
@@ -137,12 +139,7 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
     }
     step_stats_.record(start, cpu_clock_.now_ns(), start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
     can::MonStatus st;  // last frame of the tick (docs/design.md §6)
-    using Status = can::MonStatus;
-    st.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, Status::kStepTimeMax));
-    st.step_time_max_us =
-        static_cast<std::uint16_t>(core::saturate(step_stats_.max_ns() / hal::kNsPerUs, Status::kStepTimeMaxMax));
-    st.overruns = static_cast<std::uint8_t>(core::saturate(step_stats_.overruns(), Status::kOverrunsMax));
-    st.rx_rejected = static_cast<std::uint8_t>(core::saturate(rejects_.total(), Status::kRxRejectedMax));
+    fill_step_status(st, step_stats_, rejects_);
     send(st, status_tx_);
 }
 

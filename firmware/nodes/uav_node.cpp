@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/sorted_insert.hpp"
+#include "nodes/step_status.hpp"
 
 namespace fleet::nodes {
 
@@ -244,12 +245,7 @@ void UavNode<N>::send_detections() {
 template <int N>
 void UavNode<N>::send_status() {
     can::UavStatus s;
-    using Status = can::UavStatus;
-    s.step_time_us = static_cast<std::uint16_t>(core::saturate(step_stats_.last_ns() / hal::kNsPerUs, Status::kStepTimeMax));
-    s.step_time_max_us =
-        static_cast<std::uint16_t>(core::saturate(step_stats_.max_ns() / hal::kNsPerUs, Status::kStepTimeMaxMax));
-    s.overruns = static_cast<std::uint8_t>(core::saturate(step_stats_.overruns(), Status::kOverrunsMax));
-    s.rx_rejected = static_cast<std::uint8_t>(core::saturate(rejects_.total(), Status::kRxRejectedMax));
+    fill_step_status(s, step_stats_, rejects_);
     send(s, status_tx_);
 }
 
