@@ -16,6 +16,7 @@ endif()
 fleet_add_cpputest(test_lossy_bus MISSION LABEL reliability SOURCES test_lossy_bus.cpp LIBS fleet_sim_core)
 fleet_add_cpputest(test_sync_silence LABEL reliability SOURCES test_sync_silence.cpp LIBS fleet_firmware)
 fleet_add_cpputest(test_fault_port LABEL reliability SOURCES test_fault_port.cpp LIBS fleet_sim_core)
+fleet_add_cpputest(test_sequence_gaps LABEL reliability SOURCES test_sequence_gaps.cpp LIBS fleet_sim_core)
 
 # Faults over vcan: every process injects seeded loss, corruption, duplication, delay and
 # reordering into what it receives; UAV 1 killed and restarted by its supervisor.
