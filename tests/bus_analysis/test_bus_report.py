@@ -266,6 +266,16 @@ class SecOcOn(unittest.TestCase):
         strict = ToolRun(["--dbc", str(FLEET_DBC), "--bitrate", "1000000", "--secoc", "--max-utilisation", "0.35"])
         self.assertEqual(strict.rc, 1, strict.stdout)
 
+    def test_secoc_mode_is_analysed_at_1_mbit_unless_asked_for_more(self):
+        # SecOC mode is specified for 1 Mbit/s only (docs/design.md §5.6); at 500 kbit/s frames
+        # miss their deadline, which an explicit --bitrate still shows.
+        default = ToolRun(["--dbc", str(FLEET_DBC), "--secoc"])
+        self.assertEqual([b["bitrate_bps"] for b in default.report["bitrates"]], [1_000_000])
+        self.assertEqual(default.rc, 0, default.stdout)
+        both = ToolRun(["--dbc", str(FLEET_DBC), "--secoc", "--bitrate", "1000000,500000"])
+        self.assertEqual(both.rc, 1, both.stdout)
+        self.assertIn("500 kbit/s", both.stdout)
+
 
 def bad(body_messages, attributes):
     return HEADER + body_messages + ATTRIBUTE_DEFS + attributes
