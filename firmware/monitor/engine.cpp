@@ -214,8 +214,8 @@ EngineStatus Engine::finish() {
         for (std::uint8_t f = 0; f < spec_->formula_count; ++f) longest = max_u(longest, streams_[roots_[f]].delay);
         const std::uint32_t end = sat_add(last_sample_, longest);
         // Only streams with outputs left take part in the closing ticks, in their order: one
-        // whose last output is written does nothing in them, and running it anyway was most of
-        // the cost of finishing a spec with one long window (phi4_stay's G[0, t_hold]).
+        // whose last output is written does nothing in them, yet calling it for every closing
+        // tick was a sixth of finishing the paper's spec (200 ticks for phi4_stay's G[0, t_hold]).
         std::uint16_t live[kMaxNodes];
         std::uint16_t live_count = 0;
         for (std::uint16_t i = 0; i < stream_count_; ++i) {
