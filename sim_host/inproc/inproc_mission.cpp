@@ -226,12 +226,13 @@ bool InProcessMission::run(MissionResult& result, std::string& error) {
     for (std::size_t i = 0; i < ugvs_.size(); ++i)
         receiver("ugv " + std::to_string(i), *ugv_ports_[i], ugvs_[i]->rejects(), ugvs_[i]->lost_frames());
     if (monitor_) receiver("monitor", *monitor_port_, monitor_->rejects(), monitor_->lost_frames());
+    receiver("sim", *sim_port_, core_->rejects(), -1);
     for (const ReceiverFaults& rf : result.receivers) {
+        if (rf.counted_lost < 0) continue;  // the simulator: no alive-counter count of its own
         result.gaps_revealed += rf.gaps.revealed;
         result.gaps_unrevealable += rf.gaps.head + rf.gaps.tail + rf.gaps.wrapped;
         result.counted_lost += static_cast<std::uint64_t>(rf.counted_lost);
     }
-    receiver("sim", *sim_port_, core_->rejects(), -1);
     for (const auto& p : secoc_ports_) {
         const secoc::SecOcCounters& c = p->secoc_counters();
         result.secoc.tx_protected += c.tx_protected;
