@@ -4,7 +4,8 @@
 # 1. records the scenario in one process (WORK/recorded/bus.log, candump -L);
 # 2. offline: fleet_monitor --replay of that log -> WORK/offline;
 # 3. live: can-utils' canplayer plays the log without its MON_* frames into vcan0 (at the
-#    log's own pace), a live fleet_monitor evaluates the bus and candump -L records it; the
+#    log's pace sped up SPEEDUP times: 10 by default, 10 ms per tick of the 100 ms scenario),
+#    a live fleet_monitor evaluates the bus and candump -L records it; the
 #    live monitor's frames in that recording become rows (fleet_monitor --replay --transcribe)
 #    -> WORK/live;
 # and checks that report.csv and robustness.csv are identical in offline, live and the
@@ -12,6 +13,9 @@
 set -uo pipefail
 bin=$1 scenario=$2 work=$3
 iface=vcan0
+# The frames keep their order and their spacing relative to each other: only the log's clock
+# runs faster. A monitor that falls behind overflows its socket and the rows differ (a fail).
+speedup=${SPEEDUP:-10}
 rm -rf "$work"
 mkdir -p "$work"
 
@@ -21,8 +25,9 @@ mkdir -p "$work"
     { echo "FAIL: offline replay"; exit 1; }
 
 # The recorded monitor's own frames stay out: the live monitor answers in their place.
-/usr/bin/python3 - "$work/recorded/bus.log" "$work/inputs.log" <<'PY' || exit 1
+/usr/bin/python3 - "$work/recorded/bus.log" "$work/inputs.log" "$speedup" <<'PY' || exit 1
 import sys
+speedup = float(sys.argv[3])
 monitor = set(range(0x240, 0x254)) | set(range(0x260, 0x274)) | set(range(0x310, 0x31C)) | {0x320} \
     | set(range(0x330, 0x33C)) | {0x440}
 kept = dropped = 0
@@ -31,16 +36,22 @@ with open(sys.argv[1]) as src, open(sys.argv[2], "w") as dst:
         if int(line.split()[2].split("#")[0], 16) in monitor:
             dropped += 1
         else:
-            dst.write(line)
+            stamp, rest = line.split(" ", 1)
+            dst.write(f"({float(stamp.strip('()')) / speedup:.6f}) {rest}")
             kept += 1
-print(f"canplayer input: {kept} frames, {dropped} recorded monitor frames left out")
+print(f"canplayer input: {kept} frames, {dropped} recorded monitor frames left out, "
+      f"timestamps / {speedup:g}")
 PY
 
 pids=()
 stop_all() { [ ${#pids[@]} -gt 0 ] && kill "${pids[@]}" 2>/dev/null; wait 2>/dev/null; }
 trap 'stop_all; exit 130' INT TERM
-stdbuf -oL candump -L -r 33554432 "$iface" > "$work/live_bus.log" &
-pids+=($!)
+# candump stops by itself once it has the recorded run's number of frames (the live monitor
+# answers with as many as the recorded one did); fully buffered, it keeps up inside the guest.
+expected=$(grep -c '^(' "$work/recorded/bus.log")
+candump -L -r 33554432 -n "$expected" "$iface" > "$work/live_bus.log" &
+recorder=$!
+pids+=($recorder)
 "$bin/fleet_monitor" --scenario "$scenario" --iface "$iface" --ready-file "$work/monitor.ready" > "$work/monitor.log" 2>&1 &
 monitor=$!
 for _ in $(seq 1 600); do [ -e "$work/monitor.ready" ] && break; sleep 0.05; done
@@ -53,7 +64,8 @@ for _ in $(seq 1 200); do kill -0 "$monitor" 2>/dev/null || break; sleep 0.05; d
 wait "$monitor"
 monitor_rc=$?
 cat "$work/monitor.log"
-sleep 0.5
+for _ in $(seq 1 600); do kill -0 "$recorder" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$recorder" 2>/dev/null && echo "candump: fewer than $expected frames after 60 s; stopped"
 stop_all
 [ $monitor_rc -eq 0 ] || { echo "FAIL: the live monitor exited $monitor_rc"; exit 1; }
 
