@@ -11,6 +11,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 set(FLEET_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's canmatrix")
 set(FLEET_DBC ${CMAKE_CURRENT_SOURCE_DIR}/can_dbc/fleet.dbc)
 
+include(CompilerCache)
 include(FirmwareOptions)
 include(SpecTable)
 include(NodeConfigTable)

@@ -28,6 +28,14 @@ function(fleet_add_cpputest name)
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABEL}")
 endfunction()
 
+# release_checks: what tools/run_tests builds of host-release, the programs that its
+# release-labelled tests run plus the benchmarks (the unit tests run in host-debug, so their
+# optimised binaries are not built there). Each such test names what it runs next to it.
+add_custom_target(release_checks)
+function(fleet_release_test_needs)
+    add_dependencies(release_checks ${ARGN})
+endfunction()
+
 # Tests that need the optimised build (off in host-debug, see tests/README.md).
 option(FLEET_VCAN_TESTS "Register the tests that need a vcan interface" ON)
 option(FLEET_SLOW_TESTS "Register the tests that need an optimised build" ON)

@@ -16,6 +16,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 get_filename_component(FLEET_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+include(${FLEET_ROOT}/cmake/CompilerCache.cmake)
 set(FLEET_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's canmatrix")
 set(FLEET_DBC ${FLEET_ROOT}/can_dbc/fleet.dbc)
 

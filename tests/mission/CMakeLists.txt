@@ -10,6 +10,8 @@ fleet_add_cpputest(test_monitor_node_allocation MISSION LABEL monitor
     LIBS fleet_sim_core)
 
 if(FLEET_VCAN_TESTS)
+    # tools/mission_on_bus and the scripts of tests/reliability, replay and pyfleet run these.
+    fleet_release_test_needs(fleet_sim fleet_node fleet_monitor fleet_bus_record fleet_mission_inproc)
     foreach(check determinism node-killed)
         add_test(NAME mission_vcan_${check}
             COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan --
@@ -23,6 +25,7 @@ endif()
 # tables complete, then held to check_table2_floors.py's floors (the monitor's advice must
 # beat the baseline, Table 2; every formula nearly always holds, Table 1).
 if(FLEET_SLOW_TESTS)
+    fleet_release_test_needs(fleet_monte_carlo)
     add_test(NAME mission_monte_carlo_tables
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_monte_carlo.sh $<TARGET_FILE:fleet_monte_carlo>
             ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo 100 ${FLEET_PYTHON})

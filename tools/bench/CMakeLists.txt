@@ -18,3 +18,8 @@ target_link_libraries(bench_monitor PRIVATE fleet_monitor_testkit_wide benchmark
 # two SecOcPorts on the loopback bus (vs an unprotected frame passing through).
 add_executable(bench_secoc bench_secoc.cpp)
 target_link_libraries(bench_secoc PRIVATE fleet_firmware fleet_hal_loopback benchmark::benchmark)
+
+# tools/run_tests builds them with host-release's release tests (tests/CMakeLists.txt).
+if(TARGET release_checks)
+    add_dependencies(release_checks bench_coverage bench_qp bench_monitor bench_secoc)
+endif()
