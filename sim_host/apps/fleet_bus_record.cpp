@@ -3,13 +3,20 @@
 // 123#DEADBEEF", kernel receive time stamps), like `candump -L`, but in batches: one blocking
 // recvmmsg() takes up to 256 frames and the lines go out through a 1 MB stdio buffer, so a
 // recorder that falls behind catches up at a few system calls per tick instead of three per
-// frame. Error frames are counted, not logged. SIGINT/SIGTERM: drains what the socket holds,
-// flushes, exits 0.
+// frame. After a batch that emptied the socket it sleeps kIdleNs before it reads again: a
+// blocked reader is woken by every frame that reaches the bus, so without the pause it would
+// be switched in a dozen times per lockstep tick (about 5 000 voluntary switches over 300 ticks
+// of the paper fleet, User-Mode Linux), and every switch there is expensive. The socket's
+// 32 MB buffer holds minutes of the bus; the lines keep the kernel's receive time stamps, so
+// the pause changes no byte of the log. Error frames are counted, not logged.
+// SIGINT/SIGTERM: drains what the socket holds, flushes, exits 0.
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/time.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -22,6 +29,7 @@
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
 constexpr unsigned kBatch = 256;
+constexpr long kIdleNs = 20'000'000;  // 20 ms: at most ~160 frames of the paper fleet per pause
 char g_out_buffer[1u << 20];
 }  // namespace
 
@@ -92,8 +100,15 @@ int main(int argc, char** argv) {
             std::fwrite(line, 1, len + 1, stdout);
             ++recorded;
         }
+        if (static_cast<unsigned>(n) < kBatch && !g_stop) {
+            const timespec idle{0, kIdleNs};
+            nanosleep(&idle, nullptr);  // a signal cuts it short; the loop then drains and stops
+        }
     }
     std::fflush(stdout);
-    std::fprintf(stderr, "fleet_bus_record: %llu frames recorded, %llu error frames\n", recorded, error_frames);
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    std::fprintf(stderr, "fleet_bus_record: %llu frames recorded, %llu error frames, %ld voluntary and %ld "
+                 "involuntary context switches\n", recorded, error_frames, usage.ru_nvcsw, usage.ru_nivcsw);
     return 0;
 }
