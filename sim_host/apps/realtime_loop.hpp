@@ -41,7 +41,9 @@ public:
         // served without a clock read: under User-Mode Linux every clock read is a syscall.
         const hal::CanStatus ready = port.receive(f);
         if (ready != hal::CanStatus::Empty) return ready;
-        const hal::TimeNs now = clock_.now_ns();
+        // Right after a step, its end time is now (only the step's frames went out since).
+        const hal::TimeNs now = step_end_is_now_ ? step_end_ns_ : clock_.now_ns();
+        step_end_is_now_ = false;
         const hal::TimeNs idle_deadline = now + 60 * hal::kNsPerS;
         const bool timer = realtime_ && released_ && next_release_ns_ < idle_deadline;
         const hal::TimeNs until = timer ? next_release_ns_ : idle_deadline;
@@ -90,6 +92,8 @@ public:
         slow_step_.burn_if(k);
         const hal::TimeNs cpu_end = cpu_clock_.now_ns();
         const hal::TimeNs end = clock_.now_ns();
+        step_end_ns_ = end;
+        step_end_is_now_ = true;
         next_release_ns_ = first_release_ns_ + static_cast<hal::TimeNs>(k + 1) * period_ns_;
         // Rows count the steps taken; a SYNC the node never heard (lost) has none.
         timing_.record(steps_++, start, end, realtime_ && k >= 0 ? next_release_ns_ : start + period_ns_, cpu_start, cpu_end);
@@ -120,6 +124,8 @@ private:
     long steps_ = 0;
     hal::TimeNs next_release_ns_ = 0;
     unsigned late_releases_ = 0;
+    hal::TimeNs step_end_ns_ = 0;   // the last step's end, read for its record
+    bool step_end_is_now_ = false;  // no wait since: receive() takes it as the time now
 };
 
 }  // namespace fleet::sim

@@ -328,11 +328,13 @@ bool SocketCanPort::refill(CanStatus& status) {
         const int n = ::recvmmsg(fd_, rx_msgs_, static_cast<unsigned int>(kRxBatch), MSG_DONTWAIT, nullptr);
         if (n > 0) {
             rx_count_ = static_cast<std::size_t>(n);
+            rx_found_empty_ = false;
             return true;
         }
         const int err = n < 0 ? errno : EAGAIN;
         if (err == EINTR) continue;
-        status = (err == EAGAIN || err == EWOULDBLOCK) ? CanStatus::Empty : io_error("recvmmsg", err);
+        rx_found_empty_ = err == EAGAIN || err == EWOULDBLOCK;
+        status = rx_found_empty_ ? CanStatus::Empty : io_error("recvmmsg", err);
         return false;
     }
 }
@@ -416,9 +418,15 @@ bool SocketCanPort::drain_wake_socket() {
 }
 
 CanStatus SocketCanPort::receive_until(CanFrame& out, TimeNs deadline_ns) {
-    for (;;) {
-        const CanStatus status = receive(out);
-        if (status != CanStatus::Empty) return status;
+    if (fd_ < 0) return not_open("receive_until");
+    // Found empty by the last read and nothing taken since: wait first (see the header).
+    for (bool skip_read = rx_found_empty_ && rx_next_ == rx_count_;; skip_read = false) {
+        if (skip_read) {
+            if (tx_count_ > 0) flush();  // as receive() would: what the step queued goes out first
+        } else {
+            const CanStatus status = receive(out);
+            if (status != CanStatus::Empty) return status;
+        }
         const TimeNs now = clock_.now_ns();
         if (now >= deadline_ns) return CanStatus::Timeout;
         const TimeNs left = deadline_ns - now;

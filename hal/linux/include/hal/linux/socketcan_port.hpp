@@ -82,7 +82,11 @@ public:
     /// Timeout once the deadline has passed with nothing received. With wake filters it
     /// sleeps on the wake socket, not the data socket: it returns frames as soon as a wake
     /// frame has been heard (everything sent before it is queued by then) or at the
-    /// deadline, whichever is first.
+    /// deadline, whichever is first. When the last read of the data socket found it empty
+    /// and nothing was taken since (the caller's receive() a moment ago), it goes straight
+    /// to the wait: one system call less per wait, which the wait makes up for (the data
+    /// socket's poll returns at once for a frame that came meanwhile; the wake socket's
+    /// for a wake frame, the frames that end the wait anyway).
     CanStatus receive_until(CanFrame& out, TimeNs deadline_ns) override;
     /// Installs the filters with CAN_RAW_FILTER (see to_kernel_filter()); on a
     /// closed port they are stored and installed by open(). TooMany above
@@ -143,6 +147,7 @@ private:
     mmsghdr rx_msgs_[kRxBatch] = {};
     alignas(cmsghdr) unsigned char rx_control_[kRxBatch][kControlBytes] = {};
     std::size_t rx_next_ = 0, rx_count_ = 0;
+    bool rx_found_empty_ = false;  ///< the last recvmmsg() of the data socket returned nothing
 
     // TX queue for sendmmsg().
     bool tx_batching_ = false;
