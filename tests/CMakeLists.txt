@@ -35,6 +35,8 @@ add_custom_target(release_checks)
 function(fleet_release_test_needs)
     add_dependencies(release_checks ${ARGN})
 endfunction()
+# The long release tests carry COST, about their seconds when run alone: ctest -j starts the
+# longest first (a clean clone has no timing history to order by).
 
 # Tests that need the optimised build (off in host-debug, see tests/README.md).
 option(FLEET_VCAN_TESTS "Register the tests that need a vcan interface" ON)

@@ -17,7 +17,7 @@ if(FLEET_VCAN_TESTS)
             COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan --
                 ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan_mission.sh ${check} $<TARGET_FILE_DIR:fleet_sim>
                 ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/vcan_${check})
-        set_tests_properties(mission_vcan_${check} PROPERTIES LABELS "mission;vcan;release" TIMEOUT 900)
+        set_tests_properties(mission_vcan_${check} PROPERTIES LABELS "mission;vcan;release" TIMEOUT 900 COST 45)
     endforeach()
 endif()
 
@@ -29,7 +29,7 @@ if(FLEET_SLOW_TESTS)
     add_test(NAME mission_monte_carlo_tables
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_monte_carlo.sh $<TARGET_FILE:fleet_monte_carlo>
             ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo 100 ${FLEET_PYTHON})
-    set_tests_properties(mission_monte_carlo_tables PROPERTIES LABELS "mission;release" TIMEOUT 900)
+    set_tests_properties(mission_monte_carlo_tables PROPERTIES LABELS "mission;release" TIMEOUT 900 COST 55)
 endif()
 
 # Shards and merge: a partial merged alone and 4 shards merged give the single run's files

@@ -9,5 +9,5 @@ if(FLEET_VCAN_TESTS)
         COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan --
             ${CMAKE_CURRENT_SOURCE_DIR}/run_pyfleet_mission.sh $<TARGET_FILE_DIR:fleet_sim>
             ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/vcan_mission 1)
-    set_tests_properties(pyfleet_vcan_mission PROPERTIES LABELS "mission;vcan;release" TIMEOUT 1800)
+    set_tests_properties(pyfleet_vcan_mission PROPERTIES LABELS "mission;vcan;release" TIMEOUT 1800 COST 60)
 endif()

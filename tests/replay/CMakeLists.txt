@@ -16,5 +16,5 @@ if(FLEET_VCAN_TESTS)
         COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan --
             ${CMAKE_CURRENT_SOURCE_DIR}/run_canplayer_replay.sh $<TARGET_FILE_DIR:fleet_monitor>
             ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/canplayer)
-    set_tests_properties(monitor_replay_canplayer_vcan PROPERTIES LABELS "monitor;vcan;release" TIMEOUT 900)
+    set_tests_properties(monitor_replay_canplayer_vcan PROPERTIES LABELS "monitor;vcan;release" TIMEOUT 900 COST 35)
 endif()
