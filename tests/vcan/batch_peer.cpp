@@ -6,7 +6,8 @@
 //   batch_peer follower IFACE TICKS READY_FILE wakes on SYNC only, drains with recvmmsg()
 // The follower (accepting every frame, like the monitor and the simulator) fails unless every
 // tick's frames come in send order before its SYNC, the RTR ones are counted invalid and
-// never returned, it slept at most twice per tick (counted, not timed), and the error frames give
+// never returned, it slept at most twice per tick and read its data socket once per tick and
+// once per wait (counted, not timed), and the error frames give
 // bus-off (its send refused and counted) and then a recovery (its send goes out again).
 // The master fails unless its ticks went out in one send call each.
 #include <linux/can.h>
@@ -116,7 +117,9 @@ int run_follower(const char* iface, long ticks, const char* ready) {
         int seq = 0;
         const hal::TimeNs deadline = clock.now_ns() + kTimeoutNs;
         for (;;) {
-            const hal::CanStatus st = port.receive_until(f, deadline);
+            // As fleet::sim::NodeLoop does: what is already taken first, then the wait.
+            hal::CanStatus st = port.receive(f);
+            if (st == hal::CanStatus::Empty) st = port.receive_until(f, deadline);
             if (st == hal::CanStatus::Empty) continue;
             if (st != hal::CanStatus::Ok) return fail("timeout or error before SYNC", t);
             std::uint32_t tick = 0;
@@ -159,6 +162,12 @@ int run_follower(const char* iface, long ticks, const char* ready) {
     if (c.rx_overruns != 0) return fail("kernel drops", ticks);
     // One sleep per tick; a second one when the SYNC reached the wake socket first.
     if (io.waits > static_cast<std::uint32_t>(2 * (ticks + 2))) return fail("more than two waits per tick", ticks);
+    // One read takes a tick's frames (they fit one batch) and one finds the socket empty before
+    // each wait (receive(); receive_until then waits at once): reads <= ticks + waits, plus a
+    // few for the error frames. Reading again before each wait would add one per wait.
+    if (io.rx_syscalls > static_cast<std::uint32_t>(ticks + 2) + io.waits + static_cast<std::uint32_t>(ticks / 20)) {
+        return fail("more data-socket reads than one per tick and one per wait", ticks);
+    }
     return 0;
 }
 
