@@ -7,9 +7,10 @@
 // blocked reader is woken by every frame that reaches the bus, so without the pause it would
 // be switched in a dozen times per lockstep tick (about 5 000 voluntary switches over 300 ticks
 // of the paper fleet, User-Mode Linux), and every switch there is expensive. The socket's
-// 32 MB buffer holds minutes of the bus; the lines keep the kernel's receive time stamps, so
-// the pause changes no byte of the log. Error frames are counted, not logged.
-// SIGINT/SIGTERM: drains what the socket holds, flushes, exits 0.
+// 32 MB buffer holds minutes of the bus (the pause is skipped when the kernel grants less than
+// 8 MB); the lines keep the kernel's receive time stamps, so the pause changes no byte of the
+// log. Error frames are counted, not logged. SIGINT/SIGTERM: drains what the socket holds,
+// flushes, exits 0.
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
@@ -30,6 +31,7 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 constexpr unsigned kBatch = 256;
 constexpr long kIdleNs = 20'000'000;  // 20 ms: at most ~160 frames of the paper fleet per pause
+constexpr int kPauseBufferBytes = 8 << 20;  // holds 20 ms of frames even at 100 000 frames/s
 char g_out_buffer[1u << 20];
 }  // namespace
 
@@ -55,6 +57,12 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_bus_record: %s: %s\n", iface, std::strerror(errno));
         return 2;
     }
+    // The pause only with a buffer that holds it: without privileges the kernel grants at most
+    // rmem_max (about 200 KB by default, a few hundred frames), and the recorder then reads as
+    // soon as a frame is there, as before.
+    int granted = 0;
+    socklen_t granted_len = sizeof granted;
+    const bool pause = getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &granted, &granted_len) == 0 && granted >= kPauseBufferBytes;
     std::setvbuf(stdout, g_out_buffer, _IOFBF, sizeof g_out_buffer);
     static can_frame frames[kBatch];
     static iovec iov[kBatch];
@@ -100,7 +108,7 @@ int main(int argc, char** argv) {
             std::fwrite(line, 1, len + 1, stdout);
             ++recorded;
         }
-        if (static_cast<unsigned>(n) < kBatch && !g_stop) {
+        if (pause && static_cast<unsigned>(n) < kBatch && !g_stop) {
             const timespec idle{0, kIdleNs};
             nanosleep(&idle, nullptr);  // a signal cuts it short; the loop then drains and stops
         }
