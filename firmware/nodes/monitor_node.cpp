@@ -105,7 +105,9 @@ void MonitorNode::on_frame(const hal::CanFrame& f) {
         if (handoff_in_.offer(f, rejects_, i) != CodecStatus::Ok) return;
         const can::UavHandoff& h = handoff_in_.latest(i);
         // A repeated handoff (same x*) keeps the correction; a new x* is checked afresh.
-        if (h.ugv_index < config_.ugvs) targets_[h.ugv_index].take_handoff(h.target_x_m, h.target_y_m);
+        if (h.ugv_index < config_.ugvs && targets_[h.ugv_index].take_handoff(h.target_x_m, h.target_y_m)) {
+            target_safe_[h.ugv_index] = false;
+        }
     }
     // Everything else (setpoints, statuses, advice) is not part of the formulas.
 }
@@ -256,7 +258,7 @@ void MonitorNode::check_targets(std::uint32_t tick) {
     bool zones_built = false;  // once per tick, and only when a target is checked
     for (std::uint8_t b = 0; b < config_.ugvs && b < kUgvs; ++b) {
         HandoffTarget& target = targets_[b];
-        if (!target.has) continue;
+        if (!target.has || target_safe_[b]) continue;
         if (target.corrected && tick - target_sent_tick_[b] < kTargetEvery) continue;
         if (target.corrected) {  // repeated once per second, so a lost frame costs a UGV at most 1 s
             can::MonTarget m;
@@ -271,7 +273,10 @@ void MonitorNode::check_targets(std::uint32_t tick) {
             zones_built = true;
         }
         const guidance::TargetCheck c = guidance::check_target(target.x_m, target.y_m, zones_, config_.reach_epsilon_m);
-        if (c.verdict == guidance::TargetVerdict::Safe) continue;
+        if (c.verdict == guidance::TargetVerdict::Safe) {
+            target_safe_[b] = !target.corrected;  // a correction is repeated once per second: keep checking it
+            continue;
+        }
         if (!c.corrected) {
             ++counters_.targets_uncorrectable;
             continue;

@@ -187,6 +187,9 @@ private:
     guidance::ClearanceZones zones_;  ///< the obstacles' zones of this tick's target checks
     std::uint32_t target_sent_tick_[kUgvs] = {};
     std::uint8_t last_reason_[kUgvs] = {};
+    /// x* found Safe: the obstacles' tracks only shorten as time runs on (the zones start at
+    /// now), so it stays Safe until a new x* comes; not checked again until then.
+    bool target_safe_[kUgvs] = {};
     guidance::AdvicePolicy policy_[kUgvs];
     std::uint8_t advice_formula_ = 0xFF;
     guidance::TrackedObstacle tracked_[MonitorNodeConfig::kMaxObstacles];
