@@ -13,4 +13,4 @@ fleet_add_cpputest(test_sorted_insert LABEL coverage SOURCES test_sorted_insert.
 # The monitor's handoff-target check: a Safe x* is not checked again until a new one comes.
 fleet_add_cpputest(test_monitor_targets MISSION LABEL monitor
     SOURCES test_monitor_targets.cpp
-    LIBS fleet_sim_core)
+    LIBS fleet_replay)

@@ -11,6 +11,7 @@
 #include "fleet_can/codecs.hpp"
 #include "hal/loopback/sim_clock.hpp"
 #include "nodes/monitor_node.hpp"
+#include "replay/monitor_replay.hpp"
 #include "scenario/mission_spec.hpp"
 #include "scenario/scenario.hpp"
 
@@ -22,25 +23,11 @@ using can::CodecStatus;
 
 namespace {
 
-// Keeps what the monitor sends.
-class CapturePort final : public hal::CanPort {
-public:
-    hal::CanStatus send(const hal::CanFrame& f) override {
-        sent.push_back(f);
-        return hal::CanStatus::Ok;
-    }
-    hal::CanStatus receive(hal::CanFrame&) override { return hal::CanStatus::Empty; }
-    hal::CanStatus receive_until(hal::CanFrame&, hal::TimeNs) override { return hal::CanStatus::Timeout; }
-    hal::CanStatus set_filters(const hal::CanFilter*, std::size_t) override { return hal::CanStatus::Ok; }
-    hal::CanErrorCounters counters() const override { return {}; }
-    std::vector<hal::CanFrame> sent;
-};
-
 struct Harness {
     sim::Scenario s;
     std::unique_ptr<monitor::CompiledSpec> spec = std::make_unique<monitor::CompiledSpec>();
     std::vector<monitor::Cell> cells = std::vector<monitor::Cell>(nodes::MonitorNode::kHostCells);
-    CapturePort port;
+    sim::CapturePort port;  // keeps what the monitor sends
     hal::loopback::SimClock clock;
     std::unique_ptr<nodes::MonitorNode> node;
     std::uint8_t handoff_alive = 0, sync_alive = 0;
@@ -72,7 +59,7 @@ struct Harness {
 
     /// A planning SYNC; returns the MON_Target frames for UGV 0 it produced.
     std::vector<can::MonTarget> sync() {
-        port.sent.clear();
+        port.sent().clear();
         can::SimSync m;
         m.tick = tick++;
         m.tick_period_ms = static_cast<std::uint16_t>(s.tick_period_ms);
@@ -82,7 +69,7 @@ struct Harness {
         CHECK(CodecStatus::Ok == can::encode(m, 0, f));
         node->on_frame(f);
         std::vector<can::MonTarget> out;
-        for (const hal::CanFrame& g : port.sent) {
+        for (const hal::CanFrame& g : port.sent()) {
             can::MonTarget t;
             std::uint8_t inst = 0;
             if (can::decode(g, t, inst) == CodecStatus::Ok && inst == 0) out.push_back(t);

@@ -420,7 +420,7 @@ bool SocketCanPort::drain_wake_socket() {
 CanStatus SocketCanPort::receive_until(CanFrame& out, TimeNs deadline_ns) {
     if (fd_ < 0) return not_open("receive_until");
     // Found empty by the last read and nothing taken since: wait first (see the header).
-    for (bool skip_read = rx_found_empty_ && rx_next_ == rx_count_;; skip_read = false) {
+    for (bool skip_read = rx_found_empty_;; skip_read = false) {
         if (skip_read) {
             if (tx_count_ > 0) flush();  // as receive() would: what the step queued goes out first
         } else {

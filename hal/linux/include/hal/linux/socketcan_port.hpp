@@ -147,7 +147,8 @@ private:
     mmsghdr rx_msgs_[kRxBatch] = {};
     alignas(cmsghdr) unsigned char rx_control_[kRxBatch][kControlBytes] = {};
     std::size_t rx_next_ = 0, rx_count_ = 0;
-    bool rx_found_empty_ = false;  ///< the last recvmmsg() of the data socket returned nothing
+    /// The last recvmmsg() of the data socket returned nothing (so the ring is empty too).
+    bool rx_found_empty_ = false;
 
     // TX queue for sendmmsg().
     bool tx_batching_ = false;
