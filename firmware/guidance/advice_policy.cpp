@@ -16,6 +16,22 @@ bool advice_params_valid(const AdviceParams& p) {
            p.gamma_scale <= 1.0f && std::isfinite(p.base_margin_m) && p.base_margin_m >= 0.0f && positive(p.period_s);
 }
 
+void AdvicePolicy::set_weights(std::uint8_t n, float period_s) {
+    weights_n_ = n;
+    weights_period_s_ = period_s;
+    float sum_t = 0.0f, sum_tt = 0.0f;
+    for (std::uint8_t i = 0; i < n; ++i) {
+        const float t = static_cast<float>(i) * period_s;
+        sum_t += t;
+        sum_tt += t * t;
+    }
+    const float nf = static_cast<float>(n);
+    const float den = nf * sum_tt - sum_t * sum_t;
+    for (std::uint8_t i = 0; i < n; ++i) {
+        weight_[i] = den > 0.0f ? (nf * static_cast<float>(i) * period_s - sum_t) / den : 0.0f;
+    }
+}
+
 void AdvicePolicy::reset() {
     filled_ = head_ = 0;
     last_ = Advice{};
@@ -31,37 +47,22 @@ Advice AdvicePolicy::step(float rho_m, const AdviceParams& p) {
         filled_ = head_ = 0;
         window_ = window;
     }
+    // Each sample is written twice, window apart: the last n samples, oldest first, are then
+    // contiguous at [head + window - n, head + window) whatever head is.
     history_[head_] = rho_m;
-    head_ = static_cast<std::uint8_t>((head_ + 1u) % window);
+    history_[head_ + window] = rho_m;
+    head_ = static_cast<std::uint8_t>(head_ + 1u == window ? 0u : head_ + 1u);
     if (filled_ < window) ++filled_;
 
-    // Least-squares slope over the filled samples, oldest first (time 0 .. n-1 ticks).
+    // Least-squares slope over the filled samples, oldest first (time 0 .. n-1 ticks), as a
+    // weighted sum: slope = sum_i w_i v_i with w_i = (n t_i - sum t) / (n sum t^2 - (sum t)^2).
+    // The weights depend only on n and the period; they are computed when those change.
     float rate = 0.0f;
     if (filled_ >= 2) {
         const std::uint8_t n = filled_;
-        if (n != sums_n_ || p.period_s != sums_period_s_) {
-            sums_n_ = n;
-            sums_period_s_ = p.period_s;
-            sum_t_ = sum_tt_ = 0.0f;
-            for (std::uint8_t i = 0; i < n; ++i) {
-                const float t = static_cast<float>(i) * p.period_s;
-                sum_t_ += t;
-                sum_tt_ += t * t;
-            }
-        }
-        const float sum_t = sum_t_, sum_tt = sum_tt_;
-        std::uint8_t j = static_cast<std::uint8_t>((head_ + window - n) % window);  // the oldest
-        float sum_v = 0.0f, sum_tv = 0.0f;
-        for (std::uint8_t i = 0; i < n; ++i) {
-            const float t = static_cast<float>(i) * p.period_s;
-            const float v = history_[j];
-            j = static_cast<std::uint8_t>(j + 1u == window ? 0u : j + 1u);
-            sum_v += v;
-            sum_tv += t * v;
-        }
-        const float nf = static_cast<float>(n);
-        const float den = nf * sum_tt - sum_t * sum_t;
-        rate = den > 0.0f ? (nf * sum_tv - sum_t * sum_v) / den : 0.0f;
+        if (n != weights_n_ || p.period_s != weights_period_s_) set_weights(n, p.period_s);
+        const float* v = &history_[head_ + window - n];
+        for (std::uint8_t i = 0; i < n; ++i) rate += weight_[i] * v[i];
     }
 
     Advice a;

@@ -15,7 +15,8 @@
 // The margin moves towards margin_max (advised) or 0 (clear) at margin_rate; an increase never
 // goes above rho - base_margin - barrier_floor, so the UGV's barrier b = rho - (base + advice)
 // stays >= barrier_floor at the current state when the margin grows and the added margin does
-// not force slack (the paper's monitored slack falls). O(trend_ticks) per step, no allocation.
+// not force slack (the paper's monitored slack falls). O(trend_ticks) multiply-adds per step, no
+// allocation.
 #include <cstdint>
 
 namespace fleet::guidance {
@@ -56,15 +57,16 @@ public:
     const Advice& last() const { return last_; }
 
 private:
-    float history_[AdviceParams::kMaxTrendTicks] = {};
+    void set_weights(std::uint8_t n, float period_s);
+
+    float history_[2 * AdviceParams::kMaxTrendTicks] = {};  ///< each sample twice, window apart
     std::uint8_t filled_ = 0;
     std::uint8_t head_ = 0;
     std::uint8_t window_ = 0;  ///< trend_ticks the history was filled with
-    // The slope's sums of t and t^2 over t_i = i x period depend only on n and the period: summed
-    // once for the n of a full window (in the order the slope would sum them), not every step.
-    std::uint8_t sums_n_ = 0;  ///< 0: not yet
-    float sums_period_s_ = 0.0f;
-    float sum_t_ = 0.0f, sum_tt_ = 0.0f;
+    // The slope's weights over t_i = i x period depend only on n and the period.
+    std::uint8_t weights_n_ = 0;  ///< 0: not yet
+    float weights_period_s_ = 0.0f;
+    float weight_[AdviceParams::kMaxTrendTicks] = {};
     Advice last_;
 };
 
