@@ -206,37 +206,71 @@ EngineStatus Engine::step(const Snapshot& snap) {
 }
 
 EngineStatus Engine::finish() {
+    bool done = false;
+    return finish_step(kUnlimitedWork, done);
+}
+
+EngineStatus Engine::finish_step(std::uint32_t work_budget, bool& done) {
+    done = false;
     if (!ready_) return EngineStatus::NotReady;
-    if (finished_) return EngineStatus::Ok;
-    finished_ = true;
-    if (samples_ > 0) {
-        std::uint32_t longest = 0;
-        for (std::uint8_t f = 0; f < spec_->formula_count; ++f) longest = max_u(longest, streams_[roots_[f]].delay);
-        const std::uint32_t end = sat_add(last_sample_, longest);
-        // Only streams with outputs left take part in the closing ticks, in their order: one
-        // whose last output is written does nothing in them, yet calling it for every closing
-        // tick was a sixth of finishing the paper's spec (200 ticks for phi4_stay's G[0, t_hold]).
-        std::uint16_t live[kMaxNodes];
-        std::uint16_t live_count = 0;
-        for (std::uint16_t i = 0; i < stream_count_; ++i) {
-            if (outputs_left(streams_[i])) live[live_count++] = i;
-        }
-        for (std::uint32_t k = samples_; k <= end && k != kForever; ++k) {
-            bool open = false;
-            for (std::uint8_t f = 0; f < spec_->formula_count; ++f) open = open || outputs_left(streams_[roots_[f]]);
-            if (!open) break;
-            std::uint16_t kept = 0;
-            for (std::uint16_t j = 0; j < live_count; ++j) {
-                Stream& st = streams_[live[j]];
-                run(st, k, nullptr);
-                if (outputs_left(st)) live[kept++] = live[j];
-            }
-            live_count = kept;
-            publish(false);
-        }
+    if (!finished_) {
+        finished_ = true;
+        begin_closing();
+    }
+    // At least one closing tick per call, so every call makes progress; then as many as the
+    // budget (stream instances evaluated) allows.
+    std::uint32_t work = 0;
+    while (closing_open()) {
+        if (work > 0 && work >= work_budget) return EngineStatus::Ok;
+        work += closing_tick();
     }
     publish(false);
+    done = true;
     return EngineStatus::Ok;
+}
+
+void Engine::begin_closing() {
+    closing_live_count_ = 0;
+    if (samples_ == 0) {
+        closing_k_ = closing_end_ = 1;  // nothing to close
+        closing_open_ = false;
+        return;
+    }
+    std::uint32_t longest = 0;
+    for (std::uint8_t f = 0; f < spec_->formula_count; ++f) longest = max_u(longest, streams_[roots_[f]].delay);
+    closing_k_ = samples_;
+    closing_end_ = sat_add(last_sample_, longest);
+    // Only streams with outputs left take part in the closing ticks, in their order: one
+    // whose last output is written does nothing in them, yet calling it for every closing
+    // tick was a sixth of finishing the paper's spec (200 ticks for phi4_stay's G[0, t_hold]).
+    for (std::uint16_t i = 0; i < stream_count_; ++i) {
+        if (outputs_left(streams_[i])) closing_live_[closing_live_count_++] = i;
+    }
+    closing_open_ = true;
+}
+
+bool Engine::closing_open() {
+    if (!closing_open_) return false;
+    bool open = closing_k_ <= closing_end_ && closing_k_ != kForever;
+    bool roots_open = false;
+    for (std::uint8_t f = 0; f < spec_->formula_count; ++f) roots_open = roots_open || outputs_left(streams_[roots_[f]]);
+    closing_open_ = open && roots_open;
+    return closing_open_;
+}
+
+std::uint32_t Engine::closing_tick() {
+    const std::uint32_t k = closing_k_++;
+    std::uint32_t work = 0;
+    std::uint16_t kept = 0;
+    for (std::uint16_t j = 0; j < closing_live_count_; ++j) {
+        Stream& st = streams_[closing_live_[j]];
+        run(st, k, nullptr);
+        work += st.instances;
+        if (outputs_left(st)) closing_live_[kept++] = closing_live_[j];
+    }
+    closing_live_count_ = kept;
+    publish(false);  // the roots' new outputs, before their rings wrap
+    return work > 0 ? work : 1;
 }
 
 bool Engine::outputs_left(const Stream& s) const { return s.next_out <= last_sample_ && s.next_out <= s.need; }

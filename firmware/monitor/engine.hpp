@@ -92,6 +92,13 @@ public:
     /// Ends the trace and evaluates all open times over truncated windows (README §1.6).
     /// O(H x stream nodes) once.
     EngineStatus finish();
+    /// finish() in parts: ends the trace at the first call, then evaluates closing ticks until
+    /// about work_budget stream instances were evaluated (at least one closing tick per call);
+    /// done says whether every formula's outputs are written. The outputs and reports are
+    /// those of finish(), whatever the budgets. finish() after a partial finish_step() closes
+    /// the rest.
+    EngineStatus finish_step(std::uint32_t work_budget, bool& done);
+    static constexpr std::uint32_t kUnlimitedWork = 0xFFFFFFFFu;
 
     void set_sink(OutputSink sink, void* context) {
         sink_ = sink;
@@ -168,6 +175,9 @@ private:
     void run_count(Stream& s, std::uint32_t k, const Snapshot* snap);
     /// True while s has outputs to give: its next output time is sampled and asked for.
     bool outputs_left(const Stream& s) const;
+    void begin_closing();
+    bool closing_open();
+    std::uint32_t closing_tick();  ///< one closing tick; returns the stream instances it evaluated
     bool output_time(const Stream& s, std::uint32_t k, std::uint32_t& t) const;
     bool input_time(const Stream& s, std::uint32_t k, std::uint32_t& t) const;
     float& ring(const Stream& s, std::uint32_t inst, std::uint32_t t) const;
@@ -218,6 +228,11 @@ private:
     EngineStatus status_ = EngineStatus::Ok;  ///< planning failure reason
     bool ready_ = false;
     bool finished_ = false;
+    // The closing ticks of finish_step(), kept across calls.
+    std::uint32_t closing_k_ = 0, closing_end_ = 0;
+    std::uint16_t closing_live_[kMaxNodes] = {};
+    std::uint16_t closing_live_count_ = 0;
+    bool closing_open_ = false;
     OutputSink sink_ = nullptr;
     void* sink_context_ = nullptr;
     std::uint32_t rejected_samples_ = 0;

@@ -15,6 +15,22 @@ namespace {
 constexpr std::uint32_t kRobustnessEvery = 2;  // ticks (the DBC's 200 ms)
 constexpr std::uint32_t kMembersEvery = 5;     // ticks (500 ms)
 constexpr std::uint32_t kTargetEvery = 10;     // ticks (MON_Target at most once per second per UGV)
+// Handoff targets checked per tick at most: the 20 x* of a handoff arrive in one tick, and
+// checking them all in the next one was the monitor's longest step. The rest wait a tick.
+constexpr std::uint8_t kTargetChecksPerTick = 4;
+// Stream instances the engine's closing evaluates per repeated end SYNC (Engine::finish_step),
+// and on the first end, which also takes the last sample (a whole step's work). On the
+// Cortex-M4F one instance of closing is about 53 instructions: 3 000 are about 160 000, within
+// the monitor's 200 000 per step. The paper's full spec needs about 8 000, so it closes with the
+// third repeat (kEndSyncRepeats leaves two for a lost end or verdict); a spec with short
+// windows still closes on the first end.
+constexpr std::uint32_t kClosingWorkPerEnd = 3000;
+constexpr std::uint32_t kClosingWorkFirstEnd = 600;
+
+// Formula f's MON_Robustness / MON_Members go out on the ticks where (tick + f) is a multiple
+// of the period: each formula keeps its period, and the frames of one period are spread over
+// its ticks instead of all coming in one.
+bool due(std::uint32_t tick, std::uint8_t formula, std::uint32_t every) { return (tick + formula) % every == 0; }
 constexpr float kNoTargetM = 1.0e4f;           // "no x* yet": phi4's predicate is far below 0 there
 
 // Values beyond a field's range (the robustness' infinities included) are sent as its ends by
@@ -123,12 +139,24 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
     const bool ended = sync.phase == can::code(can::Phase::Ended);
     const std::uint32_t samples_end =
         ended && config_.end_tick != 0 && config_.end_tick < sync.tick ? config_.end_tick : sync.tick;
-    for (std::uint32_t t = states_tick_; has_states_ && !finished_ && t < samples_end; ++t) take_sample(t);
+    for (std::uint32_t t = states_tick_; has_states_ && !sampling_ended_ && t < samples_end; ++t) take_sample(t);
     if (ended) {
-        if (!finished_) engine_.finish();
-        finished_ = true;
-        publish(true);  // again on a repeated end: a lost verdict is sent once more
-    } else if (!finished_) {
+        sampling_ended_ = true;
+        if (!finished_) {
+            // Finishing the engine (its truncated windows, 200 closing ticks for phi4_stay) is
+            // spread over the end and its repeats, kClosingWorkPerEnd stream instances each;
+            // the last repeat, or an end whose repeat cannot be told, closes all that is left.
+            const bool last_end = config_.end_tick == 0 || sync.tick >= config_.end_tick + kEndSyncRepeats;
+            const bool first_end = sync.tick <= config_.end_tick;
+            bool done = false;
+            engine_.finish_step(last_end    ? monitor::Engine::kUnlimitedWork
+                                : first_end ? kClosingWorkFirstEnd
+                                            : kClosingWorkPerEnd,
+                                done);
+            finished_ = done;
+        }
+        if (finished_) publish_verdicts();  // again on a repeated end: a lost verdict is sent once more
+    } else if (!sampling_ended_) {
         has_states_ = true;
         states_tick_ = sync.tick;
         phase_ = sync.phase;
@@ -136,8 +164,10 @@ void MonitorNode::on_sync(const can::SimSync& sync) {
             guide(sync.tick);
             if (config_.correct_targets) check_targets(sync.tick);
         }
-        if (counters_.samples > 0 && sync.tick % kRobustnessEvery == 0) publish(false);
-        if (counters_.samples > 0 && sync.tick % kMembersEvery == 0) publish_members();
+        if (counters_.samples > 0) {
+            publish_robustness(sync.tick);
+            publish_members(sync.tick);
+        }
     }
     step_stats_.record(start, cpu_clock_.now_ns(), start + static_cast<hal::TimeNs>(sync.tick_period_ms) * hal::kNsPerMs);
     can::MonStatus st;  // last frame of the tick (docs/design.md §6)
@@ -206,25 +236,28 @@ void MonitorNode::take_sample(std::uint32_t k) {
     ++counters_.samples;
 }
 
-void MonitorNode::publish(bool final_report) {
+void MonitorNode::publish_verdicts() {
     for (std::uint8_t f = 0; f < engine_.formula_count(); ++f) {
         const monitor::FormulaReport& r = engine_.report(f);
-        const std::uint8_t verdict = verdict_code(r.verdict, unknown_ || r.undefined);
-        if (final_report) {
-            can::MonVerdict v;
-            v.formula = f;
-            v.agent = can::MonVerdict::kAgentAggregate;  // the engine does not single out an agent
-            v.robustness_m = nan_as_zero(r.rho0_final ? r.rho0 : r.bounds.lo);
-            v.decided_at_s = static_cast<float>(r.decided_at) * tick_period_s_;
-            v.verdict = verdict;
-            send(v, verdict_tx_);
-        } else if (f < can::MonRobustness::kInstances) {
-            can::MonRobustness m;
-            m.rob_lower_m = nan_as_zero(r.rho0_final ? r.rho0 : r.bounds.lo);
-            m.rob_upper_m = nan_as_zero(r.rho0_final ? r.rho0 : r.bounds.hi);
-            m.verdict = verdict;
-            send(m, robustness_tx_[f], f);
-        }
+        can::MonVerdict v;
+        v.formula = f;
+        v.agent = can::MonVerdict::kAgentAggregate;  // the engine does not single out an agent
+        v.robustness_m = nan_as_zero(r.rho0_final ? r.rho0 : r.bounds.lo);
+        v.decided_at_s = static_cast<float>(r.decided_at) * tick_period_s_;
+        v.verdict = verdict_code(r.verdict, unknown_ || r.undefined);
+        send(v, verdict_tx_);
+    }
+}
+
+void MonitorNode::publish_robustness(std::uint32_t tick) {
+    for (std::uint8_t f = 0; f < engine_.formula_count() && f < can::MonRobustness::kInstances; ++f) {
+        if (!due(tick, f, kRobustnessEvery)) continue;
+        const monitor::FormulaReport& r = engine_.report(f);
+        can::MonRobustness m;
+        m.rob_lower_m = nan_as_zero(r.rho0_final ? r.rho0 : r.bounds.lo);
+        m.rob_upper_m = nan_as_zero(r.rho0_final ? r.rho0 : r.bounds.hi);
+        m.verdict = verdict_code(r.verdict, unknown_ || r.undefined);
+        send(m, robustness_tx_[f], f);
     }
 }
 
@@ -256,10 +289,17 @@ void MonitorNode::check_targets(std::uint32_t tick) {
     const float t_s = static_cast<float>(tick) * tick_period_s_;
     const float margin = config_.advice.base_margin_m + (config_.monitored ? config_.advice.margin_max_m : 0.0f);
     bool zones_built = false;  // once per tick, and only when a target is checked
-    for (std::uint8_t b = 0; b < config_.ugvs && b < kUgvs; ++b) {
+    std::uint8_t checked = 0;
+    const std::uint8_t ugvs = config_.ugvs < kUgvs ? config_.ugvs : kUgvs;
+    // Round robin from where the last tick stopped, so that no target waits behind the others.
+    const std::uint8_t first = check_cursor_ < ugvs ? check_cursor_ : 0;
+    for (std::uint8_t n = 0; n < ugvs && checked < kTargetChecksPerTick; ++n) {
+        const std::uint8_t b = static_cast<std::uint8_t>((first + n) % ugvs);
         HandoffTarget& target = targets_[b];
         if (!target.has || target_safe_[b]) continue;
         if (target.corrected && tick - target_sent_tick_[b] < kTargetEvery) continue;
+        ++checked;
+        check_cursor_ = static_cast<std::uint8_t>((b + 1u) % ugvs);
         if (target.corrected) {  // repeated once per second, so a lost frame costs a UGV at most 1 s
             can::MonTarget m;
             m.target_x_m = target.x_m;
@@ -293,9 +333,10 @@ void MonitorNode::check_targets(std::uint32_t tick) {
     }
 }
 
-void MonitorNode::publish_members() {
+void MonitorNode::publish_members(std::uint32_t tick) {
     // Up to three member values per formula, continuing where the last frame stopped.
     for (std::uint8_t f = 0; f < engine_.formula_count() && f < can::MonMembers::kInstances; ++f) {
+        if (!due(tick, f, kMembersEvery)) continue;
         const monitor::MemberReport mr = engine_.members(f, member_values_, monitor::kMaxSlots);
         if (!mr.available || mr.count == 0) continue;
         monitor::SlotIndex first = member_cursor_[f] < mr.count ? member_cursor_[f] : 0;

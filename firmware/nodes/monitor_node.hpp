@@ -129,6 +129,7 @@ public:
     const MonitorNodeCounters& counters() const { return counters_; }
     const core::StepStats& step_stats() const { return step_stats_; }
     const TxCounters& tx_counters() const { return tx_; }
+    /// The engine is closed and the verdicts went out (at the end SYNC or one of its repeats).
     bool finished() const { return finished_; }
     bool mission_ended() const { return sync_gate_.ended(); }
     /// The advice formula was found in the spec and its outermost binder ranges over the UGVs.
@@ -140,10 +141,11 @@ public:
 private:
     void on_sync(const can::SimSync& sync);
     void take_sample(std::uint32_t sample_tick);
-    void publish(bool final_report);
+    void publish_verdicts();
+    void publish_robustness(std::uint32_t tick);
     void guide(std::uint32_t tick);
     void check_targets(std::uint32_t tick);
-    void publish_members();
+    void publish_members(std::uint32_t tick);
     template <class Msg>
     bool send(Msg& msg, core::AliveCounterTx& counter, std::uint8_t instance = 0) {
         return send_frame(port_, msg, instance, counter, tx_);
@@ -190,6 +192,7 @@ private:
     /// x* found Safe: the obstacles' tracks only shorten as time runs on (the zones start at
     /// now), so it stays Safe until a new x* comes; not checked again until then.
     bool target_safe_[kUgvs] = {};
+    std::uint8_t check_cursor_ = 0;  ///< the UGV whose target the next tick checks first
     guidance::AdvicePolicy policy_[kUgvs];
     std::uint8_t advice_formula_ = 0xFF;
     guidance::TrackedObstacle tracked_[MonitorNodeConfig::kMaxObstacles];
@@ -198,7 +201,8 @@ private:
 
     bool unknown_ = false;
     std::uint32_t planning_samples_ = 0;
-    bool finished_ = false;
+    bool sampling_ended_ = false;  ///< an end was heard: no more samples
+    bool finished_ = false;        ///< the engine is closed and the verdicts went out
     std::uint32_t tick_ = 0;
     float tick_period_s_ = 0.1f;
     std::uint8_t phase_ = 0;

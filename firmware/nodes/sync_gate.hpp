@@ -14,6 +14,12 @@
 
 namespace fleet::nodes {
 
+/// The time master sends the SYNC that ends the mission at end_tick and repeats it this many
+/// times, one tick later each (docs/design.md §6): the monitor may spread finishing its
+/// engine over them and must have sent its verdicts by the last one. The paper's full spec
+/// closes over the end and three repeats; two are left for a lost end or verdict.
+constexpr std::uint32_t kEndSyncRepeats = 5;
+
 class SyncGate {
 public:
     static constexpr std::uint32_t kMaxTickJump = 50;

@@ -22,6 +22,7 @@
 #include "hal/can_port.hpp"
 #include "nodes/frame_tx.hpp"
 #include "nodes/handoff_target.hpp"
+#include "nodes/sync_gate.hpp"
 #include "scenario/scenario.hpp"
 #include "trace/monitor_trace.hpp"
 #include "trace/trace_writer.hpp"
@@ -73,7 +74,7 @@ public:
     /// the driver repeats the SYNC that ends the mission, at most kEndRepeats times, each one
     /// tick later: a lost end or a lost verdict costs a repetition, not the report.
     bool end_reported() const;
-    static constexpr int kEndRepeats = 3;
+    static constexpr int kEndRepeats = static_cast<int>(nodes::kEndSyncRepeats);
     /// A run stopped before the monitor's final report (Ctrl-C): report.csv gets one row per
     /// formula with the last published lower bound and verdict "unknown", so it is complete.
     void report_interrupted();

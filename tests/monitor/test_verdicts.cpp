@@ -39,7 +39,9 @@ struct Run {
     std::vector<Emission> emitted;
 };
 
-Run drive(const std::string& formula, const std::vector<std::vector<float>>& x) {
+// finish_budget 0: finish(); otherwise finish_step(finish_budget) until done (calls counted).
+Run drive(const std::string& formula, const std::vector<std::vector<float>>& x, std::uint32_t finish_budget = 0,
+          int* finish_calls = nullptr) {
     auto spec = std::make_unique<CompiledSpec>();
     std::string err;
     CHECK_TEXT(compile("formula p = " + formula, 1.0f, *spec, err), err.c_str());
@@ -60,7 +62,18 @@ Run drive(const std::string& formula, const std::vector<std::vector<float>>& x) 
         engine->step(*snap);
         run.after.push_back(engine->report(0));
     }
-    engine->finish();
+    if (finish_budget == 0) {
+        engine->finish();
+    } else {
+        bool done = false;
+        int calls = 0;
+        while (!done && calls < 100000) {
+            LONGS_EQUAL(static_cast<int>(EngineStatus::Ok), static_cast<int>(engine->finish_step(finish_budget, done)));
+            ++calls;
+        }
+        if (finish_calls != nullptr) *finish_calls = calls;
+        LONGS_EQUAL(static_cast<int>(EngineStatus::Finished), static_cast<int>(engine->step(*snap)));
+    }
     run.final_report = engine->report(0);
     run.emitted = rec.out;
     return run;
@@ -172,4 +185,37 @@ TEST(MonitorVerdicts, WrongPopulationIsRejectedAndCounted) {
     LONGS_EQUAL(static_cast<int>(SampleStatus::NotFinite),
                 static_cast<int>(snap->set(LocRef{LocType::Uav, 0}, Location{NAN, 0, 0, 0})));
     LONGS_EQUAL(1, snap->rejected_not_finite());
+}
+
+// The monitor node spreads finishing over the end SYNC and its repeats (finish_step with a
+// budget): whatever the budget, the closing writes the same outputs in the same order and ends
+// in the same report as finish() at once; a small budget really takes several calls.
+TEST(MonitorVerdicts, FinishInPartsEqualsFinishAtOnce) {
+    const std::vector<std::string> formulas = {
+        "F[0, 8] G[0, 5] forall u in uav: u.x <= 2",
+        "forall u in uav: F[2, 9] G[0, 6] u.x >= 1",
+        "G[0, 4] (forall u in uav: u.x <= 3) U[1, 7] (exists u in uav: u.x >= 2.5)",
+        "F[0, 3] forall u in uav: u.x >= 0",
+    };
+    std::vector<std::vector<float>> x(3, std::vector<float>(14));
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        for (std::size_t j = 0; j < x[i].size(); ++j) x[i][j] = 0.3f * static_cast<float>((j * (i + 2) + 3 * i) % 11);
+    }
+    for (const std::string& f : formulas) {
+        const Run whole = drive(f, x);
+        for (const std::uint32_t budget : {1u, 2u, 5u, 40u}) {
+            int calls = 0;
+            const Run parts = drive(f, x, budget, &calls);
+            LONGS_EQUAL(whole.emitted.size(), parts.emitted.size());
+            for (std::size_t e = 0; e < whole.emitted.size(); ++e) {
+                LONGS_EQUAL(whole.emitted[e].time, parts.emitted[e].time);
+                DOUBLES_EQUAL(whole.emitted[e].value, parts.emitted[e].value, 0.0);
+            }
+            CHECK(whole.final_report.rho0_final && parts.final_report.rho0_final);
+            DOUBLES_EQUAL(whole.final_report.rho0, parts.final_report.rho0, 0.0);
+            LONGS_EQUAL(static_cast<int>(whole.final_report.verdict), static_cast<int>(parts.final_report.verdict));
+            LONGS_EQUAL(whole.final_report.decided_at, parts.final_report.decided_at);
+            if (budget == 1) CHECK_TEXT(calls > 1, f.c_str());  // the closing ticks were spread
+        }
+    }
 }
