@@ -56,7 +56,9 @@ PY
     echo "timing: $(ls "$work/vcan/timing" | wc -l) record files, well formed: $(head -3 "$work/timing_report/report.md" | tail -1)"
     ;;
 node-killed)
-    "$root/tools/mission_on_bus" "$bin" "$scenario" "$work/vcan" vcan0 --kill-uav 1 --at-s 3 > "$work/sim.out" 2>&1
+    # Killed 1 s after the nodes are up: in coverage (ci_small's 600 coverage ticks take 2.7 s at
+    # the fastest lockstep seen, 4.5 ms a tick), where phi2 needs the UAV's centroids.
+    "$root/tools/mission_on_bus" "$bin" "$scenario" "$work/vcan" vcan0 --kill-uav 1 --at-s 1 > "$work/sim.out" 2>&1
     rc=$?
     cat "$work/sim.out"
     [ $rc -eq 4 ] || { echo "FAIL: the run did not end as degraded (exit 4), got $rc"; exit 1; }

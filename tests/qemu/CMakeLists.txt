@@ -17,3 +17,11 @@ add_test(NAME qemu_replay_ci_small
         --target-build ${FLEET_TARGET_BUILD_DIR} --host-build ${PROJECT_BINARY_DIR}
         --out ${CMAKE_CURRENT_BINARY_DIR}/qemu_replay_ci_small)
 set_tests_properties(qemu_replay_ci_small PROPERTIES LABELS target TIMEOUT 280)
+
+# The paper's fleet (20 UAVs + 20 UGVs) on the images: outputs equal as above, and every step of
+# UAV 0, UGV 0, the monitor with phi1-phi4 and with the full spec within its instruction budget.
+add_test(NAME qemu_replay_paper_budgets
+    COMMAND ${FLEET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_qemu_replay.py --paper
+        --target-build ${FLEET_TARGET_BUILD_DIR} --host-build ${PROJECT_BINARY_DIR}
+        --out ${CMAKE_CURRENT_BINARY_DIR}/qemu_replay_paper)
+set_tests_properties(qemu_replay_paper_budgets PROPERTIES LABELS target TIMEOUT 280)

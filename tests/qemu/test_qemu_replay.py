@@ -1,7 +1,9 @@
 #!/usr/bin/python3
-"""CTest qemu_replay_ci_small: tools/qemu_replay/run_replay on ci_small must find the QEMU
-images' outputs equal to the host twin's (and the twin's to the mission's), and write one
-icount_<node>.csv row per step in the fleet-icount v1 format."""
+"""CTest qemu_replay_ci_small / qemu_replay_paper_budgets: tools/qemu_replay/run_replay must find
+the QEMU images' outputs equal to the host twin's (and the twin's to the mission's), and write
+one icount_<node>.csv row per step in the fleet-icount v1 format. With --paper (paper_default,
+40 agents) the step budgets are asserted at every step (run_replay's BUDGETS: UAV 50 000, UGV
+5 000, monitor phi1-phi4 50 000, full spec 200 000 instructions): a step over its budget fails."""
 import argparse
 import subprocess
 import sys
@@ -18,6 +20,7 @@ def main():
     ap.add_argument("--target-build", required=True)
     ap.add_argument("--host-build", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--paper", action="store_true", help="paper_default, budgets asserted at every step")
     a = ap.parse_args()
     image_dir = Path(a.target_build) / "targets" / "qemu_mps2"
     missing = [i for i in IMAGES if not (image_dir / i).is_file()]
@@ -27,16 +30,17 @@ def main():
               f"or point FLEET_TARGET_BUILD_DIR (now {a.target_build}) at a cross build that has them.")
         return 1
     cmd = [sys.executable, str(ROOT / "tools" / "qemu_replay" / "run_replay"), "--target-build", a.target_build,
-           "--host-build", a.host_build, "--out", a.out, "--scenario", "ci_small", "--no-budget", "--timeout", "120"]
+           "--host-build", a.host_build, "--out", a.out, "--timeout", "120"]
+    cmd += ["--paper"] if a.paper else ["--scenario", "ci_small", "--no-budget"]
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     print(p.stdout)
     failures = []
     if p.returncode != 0:
-        failures.append(f"run_replay exited {p.returncode} (1: outputs differ or a run failed)")
+        failures.append(f"run_replay exited {p.returncode} (1: outputs differ or a run failed; 3: a step over its budget)")
     if "run_replay: outputs equal" not in p.stdout:
         failures.append("run_replay did not report equal outputs")
     out = Path(a.out)
-    # ci_small: 110 s at 100 ms -> every SIM_Sync of the mission is one step.
+    # Every SIM_Sync of the mission is one step.
     log = out / "mission" / "bus.log"
     syncs = sum(1 for line in log.read_text().splitlines() if " 010#" in line) if log.is_file() else 0
     if syncs == 0:
@@ -59,7 +63,7 @@ def main():
             failures.append(f"{csv.name}: a step with no instructions")
     for f in failures:
         print(f"FAIL: {f}")
-    print("qemu_replay_ci_small:", "PASS" if not failures else "FAIL")
+    print("qemu_replay_paper_budgets:" if a.paper else "qemu_replay_ci_small:", "PASS" if not failures else "FAIL")
     return 1 if failures else 0
 
 

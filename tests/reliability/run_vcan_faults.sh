@@ -112,9 +112,11 @@ print("run_vcan_faults A:", "ok" if not bad else f"{len(bad)} failure(s)")
 sys.exit(1 if bad else 0)
 PY
 
-echo "== B: no faults, --flood 3:5"
+# The flood starts with the mission: without faults its 402 lockstep ticks take about 2 s, so a
+# flood that waited 3 s found the mission over.
+echo "== B: no faults, --flood 0:5"
 "$root/tools/vcan" -- "$root/tools/mission_on_bus" "$bin" "$work/flood_scenario.json" "$work/flood" vcan0 \
-    --flood 3:5 > "$work/flood.log" 2>&1
+    --flood 0:5 > "$work/flood.log" 2>&1
 rc=$?
 tail -n 4 "$work/flood.log"
 "$bin/fleet_mission_inproc" --scenario "$work/flood_scenario.json" --out "$work/inproc" > /dev/null || fail=1
