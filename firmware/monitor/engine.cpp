@@ -8,6 +8,7 @@
 #include "monitor/engine.hpp"
 
 #include "monitor/domain_query.hpp"
+#include "monitor/expr_eval.hpp"
 #include "monitor/sliding_window.hpp"
 #include "monitor/spatial_ops.hpp"
 
@@ -285,17 +286,15 @@ void Engine::run(Stream& s, std::uint32_t k, const Snapshot* snap) {
                 s.next_out = k + 1;
                 return;
             }
-            LocRef env[kMaxBinderDepth] = {};
             const RingRow out = ring_row(s, k);
-            for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
-                decode(s, inst, env);
-                float v = instant_.eval(s.ast, env, *snap, index_);
-                if (v != v) {  // NaN: no order, so no window may see it; the formula is undefined
-                    ++nan_values_;
-                    reports_[s.formula].undefined = true;
-                    v = kNegInf;
+            if (s.depth > 0 && spec_->nodes[s.ast].kind == NodeKind::Pred) {
+                run_sample_rows(s, *snap, out);
+            } else {
+                LocRef env[kMaxBinderDepth] = {};
+                for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+                    decode(s, inst, env);
+                    out[inst] = checked(s, instant_.eval(s.ast, env, *snap, index_));
                 }
-                out[inst] = v;
             }
             s.next_out = k + 1;
             return;
@@ -323,6 +322,47 @@ void Engine::run(Stream& s, std::uint32_t k, const Snapshot* snap) {
         case Kind::Always: run_temporal(s, k); return;
         case Kind::Until: run_until(s, k); return;
         case Kind::Count: run_count(s, k, snap); return;
+    }
+}
+
+float Engine::checked(const Stream& s, float v) {
+    if (v != v) {  // NaN: no order, so no window may see it; the formula is undefined
+        ++nan_values_;
+        reports_[s.formula].undefined = true;
+        return kNegInf;
+    }
+    return v;
+}
+
+// A predicate under binders: instances i*m .. i*m + m - 1 (m the innermost binder's slots)
+// share the outer variables, so the outer environment is decoded once per row and the
+// predicate evaluated for the row's locations in batches (eval_expr_batch), not once per
+// instance through the recursive evaluator.
+void Engine::run_sample_rows(const Stream& s, const Snapshot& snap, const RingRow& out) {
+    const std::uint8_t inner = static_cast<std::uint8_t>(s.depth - 1u);
+    const SlotLayout& layout = layouts_[s.binder[inner]];
+    const std::uint32_t m = layout.size();
+    const ExprRef e = spec_->nodes[s.ast].expr;
+    LocRef env[kMaxBinderDepth] = {};
+    for (std::uint32_t row = 0; m > 0 && row < s.instances; row += m) {
+        decode(s, row, env);
+        // The row's locations in slot order: the layout's types one after another.
+        std::uint8_t type = 0;
+        AgentIndex index = 0;
+        for (std::uint32_t j0 = 0; j0 < m; j0 += kExprBatch) {
+            const std::uint8_t n = static_cast<std::uint8_t>(m - j0 < kExprBatch ? m - j0 : kExprBatch);
+            const Location* batch[kExprBatch];
+            for (std::uint8_t j = 0; j < n; ++j) {
+                while (index >= layout.count(static_cast<LocType>(type))) {
+                    ++type;
+                    index = 0;
+                }
+                batch[j] = &snap.of_type(static_cast<LocType>(type))[index++];
+            }
+            float v[kExprBatch];
+            eval_expr_batch(*spec_, e, snap, env, inner, batch, n, v);
+            for (std::uint8_t j = 0; j < n; ++j) out[row + j0 + j] = checked(s, v[j]);
+        }
     }
 }
 

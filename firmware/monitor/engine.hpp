@@ -180,6 +180,10 @@ private:
     };
     RingRow ring_row(const Stream& s, std::uint32_t t) const;
     void decode(const Stream& s, std::uint32_t inst, LocRef* env) const;
+    /// A Sample stream whose node is a predicate under binders: one row of instances at a time.
+    void run_sample_rows(const Stream& s, const Snapshot& snap, const RingRow& out);
+    /// v, or -inf for a NaN (counted; marks s's formula undefined).
+    float checked(const Stream& s, float v);
     /// Z_D recorded for instance `inst` at time t (dynamic domains).
     void load_mask(const Stream& s, const SlotLayout& layout, std::uint32_t inst, std::uint32_t t, SlotMask& m) const;
     Interval bound(const Stream& s, std::uint32_t inst) const;

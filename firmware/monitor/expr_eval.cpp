@@ -41,4 +41,117 @@ float eval_expr(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const
     return top > 0 ? stack[top - 1] : 0.0f;
 }
 
+namespace {
+
+// Column c[j] = attribute a of location l[j]: the switch on the attribute is outside the loop.
+void gather(const Location* const* l, Attr a, std::uint8_t n, float* c) {
+    switch (a) {
+        case Attr::X: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j]->x_m; return;
+        case Attr::Y: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j]->y_m; return;
+        case Attr::Cx:
+        case Attr::Tx:
+        case Attr::Sigma:
+        case Attr::R: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j]->a0; return;
+        case Attr::Cy:
+        case Attr::Ty: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j]->a1; return;
+    }
+}
+
+void fill(float v, std::uint8_t n, float* c) {
+    for (std::uint8_t j = 0; j < n; ++j) c[j] = v;
+}
+
+}  // namespace
+
+void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
+                     const Location* const* vary, std::uint8_t n, float* out) {
+    float col[kMaxExprStack][kExprBatch];
+    std::uint8_t top = 0;
+    const ExprOp* op = spec.ops + e.begin;
+    const ExprOp* const end = op + e.len;
+    for (; op != end; ++op) {
+        switch (op->code) {
+            case ExprCode::Const: fill(op->value, n, col[top++]); break;
+            case ExprCode::Attr:
+                if (op->var == var) {
+                    gather(vary, op->attr, n, col[top++]);
+                } else {
+                    fill(attribute(snap.at(env[op->var]), op->attr), n, col[top++]);
+                }
+                break;
+            case ExprCode::Dist: {
+                const Location& fa = snap.at(env[op->var]);
+                const Location& fb = snap.at(env[op->var2]);
+                for (std::uint8_t j = 0; j < n; ++j) {
+                    const Location& la = op->var == var ? *vary[j] : fa;
+                    const Location& lb = op->var2 == var ? *vary[j] : fb;
+                    const float dx = la.x_m - lb.x_m;
+                    const float dy = la.y_m - lb.y_m;
+                    col[top][j] = std::sqrt(dx * dx + dy * dy);
+                }
+                ++top;
+                break;
+            }
+            case ExprCode::Neg: {
+                float* const x = col[top - 1];
+                for (std::uint8_t j = 0; j < n; ++j) x[j] = -x[j];
+                break;
+            }
+            case ExprCode::Abs: {
+                float* const x = col[top - 1];
+                for (std::uint8_t j = 0; j < n; ++j) x[j] = std::fabs(x[j]);
+                break;
+            }
+            case ExprCode::Add: {
+                float* const x = col[top - 2];
+                const float* const a = col[top - 1];
+                for (std::uint8_t j = 0; j < n; ++j) x[j] = x[j] + a[j];
+                --top;
+                break;
+            }
+            case ExprCode::Sub: {
+                float* const x = col[top - 2];
+                const float* const a = col[top - 1];
+                for (std::uint8_t j = 0; j < n; ++j) x[j] = x[j] - a[j];
+                --top;
+                break;
+            }
+            case ExprCode::Mul: {
+                float* const x = col[top - 2];
+                const float* const a = col[top - 1];
+                for (std::uint8_t j = 0; j < n; ++j) x[j] = x[j] * a[j];
+                --top;
+                break;
+            }
+            case ExprCode::Min: {
+                float* const x = col[top - 2];
+                const float* const a = col[top - 1];
+                for (std::uint8_t j = 0; j < n; ++j) x[j] = x[j] < a[j] ? x[j] : a[j];
+                --top;
+                break;
+            }
+            case ExprCode::Max: {
+                float* const x = col[top - 2];
+                const float* const a = col[top - 1];
+                for (std::uint8_t j = 0; j < n; ++j) x[j] = x[j] > a[j] ? x[j] : a[j];
+                --top;
+                break;
+            }
+            case ExprCode::Norm: {
+                float* const x = col[top - 2];
+                const float* const a = col[top - 1];
+                for (std::uint8_t j = 0; j < n; ++j) x[j] = std::sqrt(x[j] * x[j] + a[j] * a[j]);
+                --top;
+                break;
+            }
+        }
+    }
+    if (top == 0) {
+        fill(0.0f, n, out);
+        return;
+    }
+    const float* const r = col[top - 1];
+    for (std::uint8_t j = 0; j < n; ++j) out[j] = r[j];
+}
+
 }  // namespace fleet::monitor

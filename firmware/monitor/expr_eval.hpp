@@ -2,6 +2,8 @@
 // Postfix evaluation of one signal expression (README §1.2) at the current sample, with the
 // variables bound to locations by `env` (env[d] = location of binder depth d). Fixed stack of
 // kMaxExprStack values (the loader checks every expression fits). O(ops).
+#include <cstdint>
+
 #include "monitor/compiled_spec.hpp"
 #include "monitor/location.hpp"
 #include "monitor/snapshot.hpp"
@@ -9,5 +11,17 @@
 namespace fleet::monitor {
 
 float eval_expr(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env);
+
+/// Environments one eval_expr_batch() call evaluates (its column stack: kMaxExprStack x
+/// kExprBatch floats, 512 bytes of stack).
+constexpr std::uint8_t kExprBatch = 8;
+
+/// Columnar evaluation (README §2.2): out[j] = eval_expr(spec, e, snap, env') for j < n <=
+/// kExprBatch, where env' is env with variable `var` bound to the location *vary[j]. Each
+/// operation runs over the whole batch in one loop, so the interpreter's dispatch is paid once
+/// per operation and batch instead of once per environment. The same float operations in the
+/// same order as eval_expr: the results are bit-identical.
+void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
+                     const Location* const* vary, std::uint8_t n, float* out);
 
 }  // namespace fleet::monitor

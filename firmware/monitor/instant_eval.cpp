@@ -5,6 +5,24 @@
 #include "monitor/spatial_ops.hpp"
 
 namespace fleet::monitor {
+namespace {
+
+// Calls f(locations, k) for the members of `m` in slot order, at most kExprBatch at a time.
+template <typename F>
+void for_each_member_batch(const SlotMask& m, const SlotLayout& layout, const Snapshot& snap, F&& f) {
+    const Location* batch[kExprBatch];
+    std::uint8_t k = 0;
+    for_each_slot(m, [&](SlotIndex s) {
+        batch[k++] = &snap.at(layout.at(s));
+        if (k == kExprBatch) {
+            f(batch, k);
+            k = 0;
+        }
+    });
+    if (k > 0) f(batch, k);
+}
+
+}  // namespace
 
 float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, const SpatialIndex& index) const {
     const Node& node = spec_->nodes[n];
@@ -30,11 +48,19 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
             Cell* values = scratch_[n];
             std::uint16_t count = 0;
             const Node& child = spec_->nodes[node.child[0]];
-            const bool leaf = child.kind == NodeKind::Pred;  // the common case: no recursion per member
-            for_each_slot(members, [&](SlotIndex s) {
-                env[node.depth] = layout.at(s);
-                values[count++].f = leaf ? eval_expr(*spec_, child.expr, snap, env) : eval(node.child[0], env, snap, index);
-            });
+            if (child.kind == NodeKind::Pred) {  // the common case: the members' predicate in batches
+                for_each_member_batch(members, layout, snap, [&](const Location* const* batch, std::uint8_t k) {
+                    float v[kExprBatch];
+                    eval_expr_batch(*spec_, child.expr, snap, env, node.depth, batch, k, v);
+                    for (std::uint8_t j = 0; j < k; ++j) values[count + j].f = v[j];
+                    count = static_cast<std::uint16_t>(count + k);
+                });
+            } else {
+                for_each_slot(members, [&](SlotIndex s) {
+                    env[node.depth] = layout.at(s);
+                    values[count++].f = eval(node.child[0], env, snap, index);
+                });
+            }
             return count_robustness(static_cast<CountOp>(node.op), node.param, values, count);
         }
         case NodeKind::Aggregate: {
@@ -43,9 +69,10 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
             domain_members(node.domain, layout, env, snap, index, members);
             const float c = eval_expr(*spec_, node.expr2, snap, env);  // outer environment
             AggregateAcc acc;
-            for_each_slot(members, [&](SlotIndex s) {
-                env[node.depth] = layout.at(s);
-                acc.add(eval_expr(*spec_, node.expr, snap, env));
+            for_each_member_batch(members, layout, snap, [&](const Location* const* batch, std::uint8_t k) {
+                float v[kExprBatch];
+                eval_expr_batch(*spec_, node.expr, snap, env, node.depth, batch, k, v);
+                for (std::uint8_t j = 0; j < k; ++j) acc.add(v[j]);  // in slot order: the sum is deterministic
             });
             return aggregate_robustness(static_cast<AggOp>(node.op), node.ge, acc, c);
         }

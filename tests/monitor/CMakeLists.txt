@@ -21,7 +21,7 @@ target_link_libraries(fleet_monitor_testkit PUBLIC fleet_firmware fleet_monitor_
 target_compile_options(fleet_monitor_testkit PRIVATE -Wall -Wextra -Wshadow)
 target_compile_definitions(fleet_monitor_testkit PUBLIC FLEET_SPECS_DIR="${PROJECT_SOURCE_DIR}/specs")
 
-foreach(name parser semantics windows agreement missions verdicts allocation)
+foreach(name parser semantics windows agreement missions verdicts allocation batch_eval)
     fleet_add_cpputest(test_monitor_${name} LABEL monitor
         SOURCES test_${name}.cpp
         LIBS fleet_monitor_testkit)
