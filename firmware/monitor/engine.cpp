@@ -507,23 +507,34 @@ Interval Engine::bound(const Stream& s, std::uint32_t inst) const {
         }
         case Kind::Eventually:
         case Kind::Always: {
-            const Node& n = spec_->nodes[s.ast];
-            const bool is_max = s.kind == Kind::Eventually;
-            MonoDeque dq(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
-            // Seen part [t + a, next_in): the deque front. Unseen part [max(t + a, next_in), t + b]:
-            // the child's next value (its own bounds) and, before it, nothing known.
-            const float seen = dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();
-            const std::uint32_t q = s.next_in;
-            const bool in_window = q >= t + n.a_ticks && q <= t + n.b_ticks;
-            const bool only = in_window && q == t + n.b_ticks;
-            const Interval c = in_window ? value_or_bound(s.child[0], inst, q) : Interval{kNegInf, kPosInf};
-            if (is_max) return Interval{max_f(seen, c.lo), only ? max_f(seen, c.hi) : kPosInf};
-            return Interval{only ? min_f(seen, c.lo) : kNegInf, min_f(seen, c.hi)};
+            const WindowBoundShape w = window_bound_shape(s, spec_->nodes[s.ast]);
+            const Interval c = w.in_window ? value_or_bound(s.child[0], inst, w.q) : Interval{kNegInf, kPosInf};
+            return window_bound(s, inst, w, c);
         }
         case Kind::Until: return bound_until(s, inst);
         case Kind::Count: return bound_count(s, inst);
     }
     return Interval{kNegInf, kPosInf};
+}
+
+// F/G at its next output time t: the seen part [t + a, next_in) is the deque front; of the
+// unseen part [max(t + a, next_in), t + b] only the child's next value q = next_in is bounded
+// (its own bounds), nothing is known beyond it.
+Engine::WindowBoundShape Engine::window_bound_shape(const Stream& s, const Node& n) const {
+    const std::uint32_t t = s.next_out;
+    WindowBoundShape w;
+    w.q = s.next_in;
+    w.in_window = w.q >= t + n.a_ticks && w.q <= t + n.b_ticks;
+    w.only = w.in_window && w.q == t + n.b_ticks;
+    return w;
+}
+
+Interval Engine::window_bound(const Stream& s, std::uint32_t inst, const WindowBoundShape& w, const Interval& c) const {
+    const bool is_max = s.kind == Kind::Eventually;
+    const MonoDeque dq(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
+    const float seen = dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();
+    if (is_max) return Interval{max_f(seen, c.lo), w.only ? max_f(seen, c.hi) : kPosInf};
+    return Interval{w.only ? min_f(seen, c.lo) : kNegInf, min_f(seen, c.hi)};
 }
 
 Interval Engine::bound_until(const Stream& s, std::uint32_t inst) const {
@@ -555,6 +566,61 @@ Interval Engine::bound_until(const Stream& s, std::uint32_t inst) const {
     return Interval{min_f(gi.lo, ri.lo), min_f(gi.hi, ri.hi)};
 }
 
+// value_or_bound(child, first + slot, t) for every member slot of m, into lo[i], hi[i] (i-th
+// member): the case analysis on the child (final value, Sample, F/G) is done once for all members,
+// not once per member through bound(); a C^op over n agents asks this for n instances every
+// sample (phi2, phi4).
+std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, std::uint32_t t, const SlotMask& m, Cell* lo,
+                                    Cell* hi) const {
+    const Stream& c = streams_[child];
+    std::uint16_t count = 0;
+    if (t < c.next_out) {
+        const RingRow row = ring_row(c, t);
+        for_each_slot(m, [&](SlotIndex slot) {
+            lo[count].f = hi[count].f = row[first + slot];
+            ++count;
+        });
+        return count;
+    }
+    if (c.kind == Kind::Sample) {  // its next value is the next sample
+        for_each_slot(m, [&](SlotIndex) {
+            lo[count].f = kNegInf;
+            hi[count].f = kPosInf;
+            ++count;
+        });
+        return count;
+    }
+    if (c.kind == Kind::Eventually || c.kind == Kind::Always) {
+        const Node& n = spec_->nodes[c.ast];
+        const WindowBoundShape w = window_bound_shape(c, n);
+        const Stream& cc = streams_[c.child[0]];
+        const bool known = w.in_window && w.q < cc.next_out;  // the child's value at q is final
+        const bool open = w.in_window && !known && cc.kind == Kind::Sample;
+        const RingRow row = known ? ring_row(cc, w.q) : RingRow{nullptr, 0};
+        for_each_slot(m, [&](SlotIndex slot) {
+            const std::uint32_t inst = first + slot;
+            Interval ci{kNegInf, kPosInf};
+            if (known) {
+                ci.lo = ci.hi = row[inst];
+            } else if (w.in_window && !open) {
+                ci = value_or_bound(c.child[0], inst, w.q);
+            }
+            const Interval b = window_bound(c, inst, w, ci);
+            lo[count].f = b.lo;
+            hi[count].f = b.hi;
+            ++count;
+        });
+        return count;
+    }
+    for_each_slot(m, [&](SlotIndex slot) {
+        const Interval b = value_or_bound(child, first + slot, t);
+        lo[count].f = b.lo;
+        hi[count].f = b.hi;
+        ++count;
+    });
+    return count;
+}
+
 Interval Engine::bound_count(const Stream& s, std::uint32_t inst) const {
     const Node& n = spec_->nodes[s.ast];
     const std::uint32_t t = s.next_out;
@@ -568,13 +634,7 @@ Interval Engine::bound_count(const Stream& s, std::uint32_t inst) const {
     }
     Cell* lo = arena_.at(s.aux_off);
     Cell* hi = lo + layout.size();
-    std::uint16_t count = 0;
-    for_each_slot(m, [&](SlotIndex slot) {
-        const Interval b = value_or_bound(s.child[0], inst * layout.size() + slot, t);
-        lo[count].f = b.lo;
-        hi[count].f = b.hi;
-        ++count;
-    });
+    const std::uint16_t count = member_bounds(s.child[0], inst * layout.size(), t, m, lo, hi);
     const CountOp op = static_cast<CountOp>(n.op);
     return Interval{count_robustness(op, n.param, lo, count), count_robustness(op, n.param, hi, count)};
 }

@@ -189,6 +189,17 @@ private:
     Interval bound(const Stream& s, std::uint32_t inst) const;
     Interval value_or_bound(std::uint16_t child, std::uint32_t inst, std::uint32_t t) const;
     Interval bound_until(const Stream& s, std::uint32_t inst) const;
+    /// F/G bounds: what depends on the stream only, then one instance given its child's bounds at q.
+    struct WindowBoundShape {
+        std::uint32_t q = 0;     ///< the child's next time (next_in)
+        bool in_window = false;  ///< q lies in the window of the next output
+        bool only = false;       ///< q is the window's last unseen time
+    };
+    WindowBoundShape window_bound_shape(const Stream& s, const Node& n) const;
+    Interval window_bound(const Stream& s, std::uint32_t inst, const WindowBoundShape& w, const Interval& c) const;
+    /// Bounds of the child's instances first + slot, for the member slots of m, at time t: count written.
+    std::uint16_t member_bounds(std::uint16_t child, std::uint32_t first, std::uint32_t t, const SlotMask& m, Cell* lo,
+                                Cell* hi) const;
     Interval bound_count(const Stream& s, std::uint32_t inst) const;
     void publish(bool online);
     void find_member_binder(std::uint8_t f);

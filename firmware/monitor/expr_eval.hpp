@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "monitor/compiled_spec.hpp"
+#include "monitor/limits.hpp"
 #include "monitor/location.hpp"
 #include "monitor/snapshot.hpp"
 
@@ -12,9 +13,10 @@ namespace fleet::monitor {
 
 float eval_expr(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env);
 
-/// Environments one eval_expr_batch() call evaluates (its column stack: kMaxExprStack x
-/// kExprBatch floats, 512 bytes of stack).
-constexpr std::uint8_t kExprBatch = 8;
+/// Environments one eval_expr_batch() call evaluates. Its column stack is kMaxExprStack x
+/// kExprBatch floats on the stack: 512 bytes with the firmware's 8; wide host builds (more than
+/// 255 slots per binder) take 32, so a long row pays the dispatch per operation a quarter as often.
+constexpr std::uint8_t kExprBatch = kMaxSlots <= 255 ? 8 : 32;
 
 /// Columnar evaluation (README §2.2): out[j] = eval_expr(spec, e, snap, env') for j < n <=
 /// kExprBatch, where env' is env with variable `var` bound to the location *vary[j]. Each
