@@ -83,29 +83,41 @@ void KdTree::query(float cx, float cy, float d1_sq, float d2_sq, SlotIndex slot_
         AgentIndex lo, hi;
         std::uint8_t axis;
     };
-    Range stack[kLevels + 2];  // depth-first: at most one pending sibling per level
+    // Depth-first, the side of the split that holds c first without a push: only the other side
+    // waits on the stack, at most one range per level.
+    Range stack[kLevels + 2];
     std::uint8_t top = 0;
-    if (n_ > 0) stack[top++] = Range{0, n_, 0};
-    while (top > 0) {
-        const Range r = stack[--top];
+    if (n_ == 0) return;
+    Range r{0, n_, 0};
+    for (;;) {
         if (r.hi - r.lo <= kLeaf) {  // a bucket: test every point
             for (AgentIndex i = r.lo; i < r.hi; ++i) {
                 if (in_annulus(pt_[i].x, pt_[i].y, cx, cy, d1_sq, d2_sq))
                     out.set(static_cast<std::uint32_t>(slot_offset + pt_[i].index));
             }
+            if (top == 0) return;
+            r = stack[--top];
             continue;
         }
         const AgentIndex mid = static_cast<AgentIndex>((r.lo + r.hi) / 2);
         const Point& p = pt_[mid];
         if (in_annulus(p.x, p.y, cx, cy, d1_sq, d2_sq)) out.set(static_cast<std::uint32_t>(slot_offset + p.index));
-        // Points left of mid have coordinate <= split, right ones >= split. A side is pruned
-        // when even its nearest possible point is beyond d2: for q on that side, fl(c - q) is at
-        // least fl(c - split) in magnitude (rounding is monotone), so fl(dist^2) >= fl(off^2).
+        // Points left of mid have coordinate <= split, right ones >= split. The side away from c
+        // is pruned when even its nearest possible point is beyond d2: for q on that side,
+        // fl(c - q) is at least fl(c - split) in magnitude (rounding is monotone), so
+        // fl(dist^2) >= fl(off^2).
         const float off = r.axis == 0 ? cx - p.x : cy - p.y;
         const bool far = off * off > d2_sq;
         const std::uint8_t next = static_cast<std::uint8_t>(r.axis ^ 1u);
-        if (!(far && off > 0.0f)) stack[top++] = Range{r.lo, mid, next};                                 // left side
-        if (!(far && off < 0.0f)) stack[top++] = Range{static_cast<AgentIndex>(mid + 1), r.hi, next};  // right side
+        const Range left{r.lo, mid, next};
+        const Range right{static_cast<AgentIndex>(mid + 1), r.hi, next};
+        if (off > 0.0f) {  // c right of the split
+            if (!far) stack[top++] = left;
+            r = right;
+        } else {
+            if (!far) stack[top++] = right;
+            r = left;
+        }
     }
 }
 
