@@ -32,6 +32,21 @@ inline void domain_members(const Domain& d, const SlotLayout& layout, const LocR
 /// Calls f(slot) for every set bit, in increasing slot order.
 template <typename F>
 void for_each_slot(const SlotMask& m, F&& f) {
+    if constexpr (SlotMask::kListed > 0) {
+        // Few members of a wide mask: sorting the list (insertion, ~hits^2 / 4 steps) beats
+        // scanning the words while hits^2 <= 4 words.
+        if (m.listed && static_cast<std::uint32_t>(m.hits) * m.hits <= 4u * m.words) {
+            SlotIndex sorted[SlotMask::kListed];
+            for (std::uint16_t i = 0; i < m.hits; ++i) {
+                const SlotIndex v = m.hit[i];
+                std::uint16_t j = i;
+                for (; j > 0 && sorted[j - 1] > v; --j) sorted[j] = sorted[j - 1];
+                sorted[j] = v;
+            }
+            for (std::uint16_t i = 0; i < m.hits; ++i) f(sorted[i]);
+            return;
+        }
+    }
     for (std::uint16_t w = 0; w < m.words; ++w) {
         std::uint32_t bits = m.word[w];
         while (bits != 0) {

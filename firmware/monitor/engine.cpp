@@ -476,6 +476,7 @@ void Engine::load_mask(const Stream& s, const SlotLayout& layout, std::uint32_t 
     const std::uint32_t words = mask_words(layout);
     const Cell* src = arena_.at(s.mask_off + (inst * s.mask_len + t % s.mask_len) * words);
     m.words = static_cast<std::uint16_t>(words);
+    m.unlist();
     for (std::uint32_t w = 0; w < words; ++w) m.word[w] = src[w].u;
 }
 

@@ -7,9 +7,12 @@ namespace fleet::monitor {
 void SlotMask::reset(std::uint32_t slots) {
     words = words_for(slots);
     for (std::uint16_t w = 0; w < words; ++w) word[w] = 0u;
+    listed = kListed > 0 && words > kListFromWords;
+    hits = 0;
 }
 
 void SlotMask::fill(std::uint32_t n) {
+    listed = false;
     words = words_for(n);
     for (std::uint16_t w = 0; w < words; ++w) {
         const std::uint32_t lo = static_cast<std::uint32_t>(w) * 32u;
@@ -18,6 +21,7 @@ void SlotMask::fill(std::uint32_t n) {
 }
 
 std::uint32_t SlotMask::count() const {
+    if (listed) return hits;
     std::uint32_t c = 0;
     for (std::uint16_t i = 0; i < words; ++i) {
         for (std::uint32_t w = word[i]; w != 0; w &= w - 1u) ++c;
@@ -44,7 +48,12 @@ void KdTree::build(const Location* points, AgentIndex n) {
 }
 
 // The split at mid still holds when no point left of it is above and none right of it is
-// below its coordinate on this range's axis; then only the children may need work.
+// below its coordinate on this range's axis. When it does not, the median is selected again
+// at this level only and the children are repaired, not rebuilt: the range was nearly
+// partitioned, so the selection (median-of-three pivot: the old split) swaps little more than
+// the points that crossed it and leaves most of each side, and so most of the children's
+// splits, in place. A rebuild of every range below a broken split made a sample of 5000
+// moving UAVs cost a full O(n log n) build (the root split breaks almost every sample).
 void KdTree::repair_range(AgentIndex lo, AgentIndex hi, std::uint8_t axis) {
     if (hi - lo <= kLeaf) return;
     const AgentIndex mid = static_cast<AgentIndex>((lo + hi) / 2);
@@ -54,13 +63,93 @@ void KdTree::repair_range(AgentIndex lo, AgentIndex hi, std::uint8_t axis) {
         const float c = axis == 0 ? pt_[i].x : pt_[i].y;
         holds = i < mid ? !(c > split) : (i == mid || !(c < split));
     }
-    if (!holds) {
-        build_range(lo, hi, axis);
-        return;
-    }
+    if (!holds && !fix_split(lo, mid, hi, axis)) select_median(lo, mid, hi, axis);
     const std::uint8_t next = static_cast<std::uint8_t>(axis ^ 1u);
     repair_range(lo, mid, next);
     repair_range(static_cast<AgentIndex>(mid + 1), hi, next);
+}
+
+// Re-establishes the split at mid after a few points crossed it, moving O(crossers) points
+// and leaving the rest of each side where it was (so the children's splits mostly still hold).
+// 1. Crossers (left of mid and above the split s, right of it and below) are swapped pairwise.
+// 2. If a crossers remain on the left (all > s), the new median is the a-th smallest of
+//    U = {s} u left crossers u right side, and U's a + 1 smallest lie among the 2a + 1
+//    candidates {s} u left crossers u the a smallest of the right side. Sorting the candidates
+//    and writing the a smallest into the crossers' places, the next at mid and the rest into
+//    the places of the right side's a smallest gives a valid split: the other left points are
+//    <= s <= the new median, the other right points >= every right candidate >= the median
+//    (at least a + 1 candidates lie at or below them). Crossers on the right: the mirror image.
+// False (nothing moved beyond step 1) when more than kFixMax crossers remain.
+bool KdTree::fix_split(AgentIndex lo, AgentIndex mid, AgentIndex hi, std::uint8_t axis) {
+    const auto key = [&](AgentIndex i) { return axis == 0 ? pt_[i].x : pt_[i].y; };
+    const float split = key(mid);
+    AgentIndex i = lo;
+    AgentIndex j = static_cast<AgentIndex>(mid + 1);
+    for (;;) {
+        while (i < mid && !(key(i) > split)) ++i;
+        while (j < hi && !(key(j) < split)) ++j;
+        if (i >= mid || j >= hi) break;
+        const Point p = pt_[i];
+        pt_[i] = pt_[j];
+        pt_[j] = p;
+        ++i;
+        ++j;
+    }
+    const bool left = i < mid;  // crossers remain on the left (then none on the right)
+    AgentIndex crosser[kFixMax];
+    std::uint8_t a = 0;
+    for (AgentIndex k = left ? i : j; k < (left ? mid : hi); ++k) {
+        if (left ? !(key(k) > split) : !(key(k) < split)) continue;
+        if (a == kFixMax) return false;
+        crosser[a++] = k;
+    }
+    if (a == 0) return true;
+    // The a nearest to the split on the other side: smallest of the right, largest of the left.
+    AgentIndex other[kFixMax];
+    std::uint8_t m = 0;
+    const AgentIndex from = left ? static_cast<AgentIndex>(mid + 1) : lo;
+    const AgentIndex to = left ? hi : mid;
+    for (AgentIndex k = from; k < to; ++k) {
+        const float v = key(k);
+        // other[] sorted nearest first: ascending keys (left case) or descending (right case)
+        std::uint8_t at = m;
+        while (at > 0 && (left ? v < key(other[at - 1]) : v > key(other[at - 1]))) --at;
+        if (at >= a) continue;
+        if (m < a) ++m;
+        for (std::uint8_t q = static_cast<std::uint8_t>(m - 1); q > at; --q) other[q] = other[q - 1];
+        other[at] = k;
+    }
+    // Candidates, sorted by key (insertion: at most 2 kFixMax + 1).
+    Point cand[2 * kFixMax + 1];
+    std::uint8_t c = 0;
+    const auto add = [&](const Point& p) {
+        std::uint8_t at = c++;
+        const float v = axis == 0 ? p.x : p.y;
+        for (; at > 0 && v < (axis == 0 ? cand[at - 1].x : cand[at - 1].y); --at) cand[at] = cand[at - 1];
+        cand[at] = p;
+    };
+    add(pt_[mid]);
+    for (std::uint8_t k = 0; k < a; ++k) add(pt_[crosser[k]]);
+    for (std::uint8_t k = 0; k < m; ++k) add(pt_[other[k]]);
+    // Left crossers: the a smallest go to the crossers' places, the rest to the right's.
+    // Right crossers: the a smallest to the left side's places, the rest to the crossers'.
+    const AgentIndex* low_places = left ? crosser : other;
+    const AgentIndex* high_places = left ? other : crosser;
+    const std::uint8_t lows = left ? a : m;
+    const std::uint8_t highs = left ? m : a;
+    std::uint8_t k = 0;
+    for (std::uint8_t q = 0; q < lows; ++q) pt_[low_places[q]] = cand[k++];
+    pt_[mid] = cand[k++];
+    for (std::uint8_t q = 0; q < highs; ++q) pt_[high_places[q]] = cand[k++];
+    return true;
+}
+
+void KdTree::select_median(AgentIndex lo, AgentIndex mid, AgentIndex hi, std::uint8_t axis) {
+    if (axis == 0) {
+        std::nth_element(pt_ + lo, pt_ + mid, pt_ + hi, [](const Point& a, const Point& b) { return a.x < b.x; });
+    } else {
+        std::nth_element(pt_ + lo, pt_ + mid, pt_ + hi, [](const Point& a, const Point& b) { return a.y < b.y; });
+    }
 }
 
 // Median split on alternating axes, in place, down to buckets of at most kLeaf points;
@@ -68,11 +157,7 @@ void KdTree::repair_range(AgentIndex lo, AgentIndex hi, std::uint8_t axis) {
 void KdTree::build_range(AgentIndex lo, AgentIndex hi, std::uint8_t axis) {
     if (hi - lo <= kLeaf) return;
     const AgentIndex mid = static_cast<AgentIndex>((lo + hi) / 2);
-    if (axis == 0) {
-        std::nth_element(pt_ + lo, pt_ + mid, pt_ + hi, [](const Point& a, const Point& b) { return a.x < b.x; });
-    } else {
-        std::nth_element(pt_ + lo, pt_ + mid, pt_ + hi, [](const Point& a, const Point& b) { return a.y < b.y; });
-    }
+    select_median(lo, mid, hi, axis);
     const std::uint8_t next = static_cast<std::uint8_t>(axis ^ 1u);
     build_range(lo, mid, next);
     build_range(static_cast<AgentIndex>(mid + 1), hi, next);

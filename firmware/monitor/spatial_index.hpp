@@ -25,7 +25,14 @@ inline bool in_annulus(float px, float py, float cx, float cy, float d1_sq, floa
 /// Slot membership bitmask of one binder (bit s = slot s). Only the words that cover the
 /// binder's slots are in use (and touched), so a query costs O(slots / 32) words at most,
 /// not O(kMaxSlots / 32).
+///
+/// Wide builds (more than kListFromWords words) also list the first kListed slots set since
+/// reset(): a domain of a few members among thousands of slots (phi1: ~16 UAVs of 5000) is then
+/// iterated from its sorted list instead of by scanning every word (for_each_slot).
 struct SlotMask {
+    static constexpr std::uint16_t kListFromWords = 16;
+    static constexpr std::uint16_t kListed = kMaskWords > kListFromWords ? 32 : 0;
+
     SlotMask() = default;
     /// Empty mask over `slots` slots.
     explicit SlotMask(std::uint32_t slots) { reset(slots); }
@@ -35,21 +42,41 @@ struct SlotMask {
     void reset(std::uint32_t slots);
     /// Slots [0, n) all set; the mask covers n slots.
     void fill(std::uint32_t n);
-    void set(std::uint32_t s) { word[s >> 5] |= 1u << (s & 31u); }
-    void clear(std::uint32_t s) { word[s >> 5] &= ~(1u << (s & 31u)); }
+    void set(std::uint32_t s) {
+        const std::uint32_t bit = 1u << (s & 31u);
+        if constexpr (kListed > 0) {
+            if ((word[s >> 5] & bit) == 0 && listed) {
+                if (hits < kListed) {
+                    hit[hits++] = static_cast<SlotIndex>(s);
+                } else {
+                    listed = false;
+                }
+            }
+        }
+        word[s >> 5] |= bit;
+    }
+    void clear(std::uint32_t s) {
+        word[s >> 5] &= ~(1u << (s & 31u));
+        listed = false;
+    }
     bool test(std::uint32_t s) const { return ((word[s >> 5] >> (s & 31u)) & 1u) != 0; }
     std::uint32_t count() const;
+    /// The words were written directly (a recorded mask): no list.
+    void unlist() { listed = false; }
 
     std::uint16_t words = 0;        ///< words in use: [0, words)
     std::uint32_t word[kMaskWords];  ///< only [0, words) is meaningful
+    bool listed = false;            ///< hit[0, hits) are exactly the set slots (in the order set)
+    std::uint16_t hits = 0;
+    SlotIndex hit[kListed > 0 ? kListed : 1];
 };
 
 /// 2-d tree over the locations of one type (at most kMaxPerType points).
 class KdTree {
 public:
     /// O(n log n), no allocation. Points are copied. With the same n as the last build the
-    /// previous order is reused and only ranges whose split broke are rebuilt (O(n) per
-    /// level when nothing moved across a split).
+    /// previous order is reused: every split is checked (O(n) per level) and a broken one is
+    /// selected again at its level, its children repaired in turn.
     void build(const Location* points, AgentIndex n);
     /// Sets bit (slot_offset + i) of `out` for every point i in the annulus.
     void query(float cx, float cy, float d1_sq, float d2_sq, SlotIndex slot_offset, SlotMask& out) const;
@@ -68,6 +95,11 @@ public:
 private:
     void build_range(AgentIndex lo, AgentIndex hi, std::uint8_t axis);
     void repair_range(AgentIndex lo, AgentIndex hi, std::uint8_t axis);
+    /// Repairs a broken split by moving the few points that crossed it (false: more than kFixMax).
+    bool fix_split(AgentIndex lo, AgentIndex mid, AgentIndex hi, std::uint8_t axis);
+    static constexpr std::uint8_t kFixMax = 6;
+    /// Puts the median of [lo, hi) on `axis` at mid, smaller-or-equal ones before it.
+    void select_median(AgentIndex lo, AgentIndex mid, AgentIndex hi, std::uint8_t axis);
 
     struct Point {
         float x;

@@ -9,9 +9,11 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "harness.hpp"
 #include "io/read_file.hpp"
+#include "monitor/domain_query.hpp"
 #include "monitor/spatial_index.hpp"
 #include "ref_eval.hpp"
 #include "ref_spec.hpp"
@@ -56,6 +58,7 @@ TEST(WidePopulation, SpatialIndexAtFullCapacityEqualsBruteForce) {
     const SlotLayout layout(types, pop);
     LONGS_EQUAL(kMaxPerType + 300, layout.size());
     long members = 0;
+    int listed = 0;
     for (int round = 0; round < 6; ++round) {
         const float move_m = round == 0 ? 0.0f : (round < 4 ? 2.0f : 300.0f);
         for (int k : {0, 2}) {
@@ -81,10 +84,21 @@ TEST(WidePopulation, SpatialIndexAtFullCapacityEqualsBruteForce) {
             }
             LONGS_EQUAL(want->words, got->words);
             for (std::uint16_t w = 0; w < want->words; ++w) LONGS_EQUAL(want->word[w], got->word[w]);
+            LONGS_EQUAL(want->count(), got->count());
+            // Iteration (from the hit list when the members are few): every member once, in slot order.
+            std::vector<SlotIndex> order;
+            for_each_slot(*got, [&](SlotIndex slot) { order.push_back(slot); });
+            LONGS_EQUAL(want->count(), order.size());
+            for (std::size_t i = 0; i < order.size(); ++i) {
+                CHECK(want->test(order[i]));
+                if (i > 0) CHECK(order[i - 1] < order[i]);
+            }
+            listed += got->listed && got->hits * got->hits <= 4 * got->words ? 1 : 0;
             members += static_cast<long>(got->count());
         }
     }
     CHECK(members > 3000);  // the queries did find agents, in both types
+    CHECK(listed > 40);     // and some results were iterated from their hit list
 }
 
 TEST(WidePopulation, PhiOneToFourAgreeWithReferenceOverTwelveHundredAgents) {

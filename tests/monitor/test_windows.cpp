@@ -81,6 +81,53 @@ TEST(MonitorWindows, UntilWindowAggregatesLikeBruteForce) {
     }
 }
 
+// The same population moved a little every round, one index kept: its trees are repaired in
+// place (splits crossed by a few points fixed at their level, many crossers re-selected), never
+// built afresh, and must answer every query as a fresh scan does. Grid moves make ties.
+TEST(MonitorWindows, RepairedKdTreeEqualsBruteForce) {
+    std::mt19937 rng(4);
+    Snapshot snap;
+    Population pop;
+    for (auto& c : pop.count) c = static_cast<AgentIndex>(kMaxPerType);
+    snap.reset(pop);
+    SpatialIndex index;
+    for (int round = 0; round < 400; ++round) {
+        const float step = round % 50 == 0 ? 60.0f : (round % 7 == 0 ? 8.0f : 1.5f);
+        const bool grid = round % 3 == 0;
+        for (std::uint8_t k = 0; k < kTypeCount; ++k) {
+            for (AgentIndex i = 0; i < pop.count[k]; ++i) {
+                const LocRef ref{static_cast<LocType>(k), i};
+                Location l = snap.at(ref);
+                l.x_m += std::uniform_real_distribution<float>(-step, step)(rng);
+                l.y_m += std::uniform_real_distribution<float>(-step, step)(rng);
+                if (grid) {
+                    l.x_m = std::round(l.x_m);
+                    l.y_m = std::round(l.y_m);
+                }
+                snap.set(ref, l);
+            }
+        }
+        index.build(snap);
+        for (int q = 0; q < 10; ++q) {
+            const TypeMask types = static_cast<TypeMask>(1 + rng() % kAllTypes);
+            const SlotLayout layout(types, pop);
+            const float cx = std::uniform_real_distribution<float>(-60, 60)(rng);
+            const float cy = std::uniform_real_distribution<float>(-60, 60)(rng);
+            const float d1 = q % 3 == 0 ? 0.0f : std::uniform_real_distribution<float>(0, 10)(rng);
+            const float d2 = d1 + std::uniform_real_distribution<float>(0, 30)(rng);
+            SlotMask got(layout.size());
+            index.query(types, layout, cx, cy, d1, d2, got);
+            SlotMask want(layout.size());
+            for (SlotIndex s = 0; s < layout.size(); ++s) {
+                const Location& l = snap.at(layout.at(s));
+                if (in_annulus(l.x_m, l.y_m, cx, cy, d1 * d1, d2 * d2)) want.set(s);
+            }
+            LONGS_EQUAL(want.words, got.words);
+            for (std::uint16_t w = 0; w < want.words; ++w) LONGS_EQUAL(want.word[w], got.word[w]);
+        }
+    }
+}
+
 TEST(MonitorWindows, KdTreeAnnulusEqualsBruteForce) {
     std::mt19937 rng(3);
     Snapshot snap;
