@@ -81,13 +81,13 @@ void KdTree::repair_range(AgentIndex lo, AgentIndex hi, std::uint8_t axis) {
 //    (at least a + 1 candidates lie at or below them). Crossers on the right: the mirror image.
 // False (nothing moved beyond step 1) when more than kFixMax crossers remain.
 bool KdTree::fix_split(AgentIndex lo, AgentIndex mid, AgentIndex hi, std::uint8_t axis) {
-    const auto key = [&](AgentIndex i) { return axis == 0 ? pt_[i].x : pt_[i].y; };
-    const float split = key(mid);
+    float Point::*const coord = axis == 0 ? &Point::x : &Point::y;  // data, not a branch per access: one code path
+    const float split = pt_[mid].*coord;
     AgentIndex i = lo;
     AgentIndex j = static_cast<AgentIndex>(mid + 1);
     for (;;) {
-        while (i < mid && !(key(i) > split)) ++i;
-        while (j < hi && !(key(j) < split)) ++j;
+        while (i < mid && !(pt_[i].*coord > split)) ++i;
+        while (j < hi && !(pt_[j].*coord < split)) ++j;
         if (i >= mid || j >= hi) break;
         const Point p = pt_[i];
         pt_[i] = pt_[j];
@@ -95,52 +95,54 @@ bool KdTree::fix_split(AgentIndex lo, AgentIndex mid, AgentIndex hi, std::uint8_
         ++i;
         ++j;
     }
-    const bool left = i < mid;  // crossers remain on the left (then none on the right)
+    // Crossers remain on one side at most. Mirrored (sign -1) the right side's case is the left
+    // side's: a crosser is a point with sign * coordinate > sign * split (negation is exact).
+    const bool left = i < mid;
+    const float sign = left ? 1.0f : -1.0f;
+    const float s_split = sign * split;
+    const AgentIndex cross_lo = left ? i : j, cross_hi = left ? mid : hi;
+    const AgentIndex other_lo = left ? static_cast<AgentIndex>(mid + 1) : lo, other_hi = left ? hi : mid;
     AgentIndex crosser[kFixMax];
     std::uint8_t a = 0;
-    for (AgentIndex k = left ? i : j; k < (left ? mid : hi); ++k) {
-        if (left ? !(key(k) > split) : !(key(k) < split)) continue;
+    for (AgentIndex k = cross_lo; k < cross_hi; ++k) {
+        if (!(sign * (pt_[k].*coord) > s_split)) continue;
         if (a == kFixMax) return false;
         crosser[a++] = k;
     }
     if (a == 0) return true;
-    // The a nearest to the split on the other side: smallest of the right, largest of the left.
+    // The a points of the other side nearest to the split (smallest sign * coordinate), nearest first.
     AgentIndex other[kFixMax];
     std::uint8_t m = 0;
-    const AgentIndex from = left ? static_cast<AgentIndex>(mid + 1) : lo;
-    const AgentIndex to = left ? hi : mid;
-    for (AgentIndex k = from; k < to; ++k) {
-        const float v = key(k);
-        // other[] sorted nearest first: ascending keys (left case) or descending (right case)
+    for (AgentIndex k = other_lo; k < other_hi; ++k) {
+        const float v = sign * (pt_[k].*coord);
         std::uint8_t at = m;
-        while (at > 0 && (left ? v < key(other[at - 1]) : v > key(other[at - 1]))) --at;
+        while (at > 0 && v < sign * (pt_[other[at - 1]].*coord)) --at;
         if (at >= a) continue;
         if (m < a) ++m;
         for (std::uint8_t q = static_cast<std::uint8_t>(m - 1); q > at; --q) other[q] = other[q - 1];
         other[at] = k;
     }
-    // Candidates, sorted by key (insertion: at most 2 kFixMax + 1).
+    // Candidates in increasing coordinate (insertion: at most 2 kFixMax + 1).
     Point cand[2 * kFixMax + 1];
     std::uint8_t c = 0;
-    const auto add = [&](const Point& p) {
-        std::uint8_t at = c++;
-        const float v = axis == 0 ? p.x : p.y;
-        for (; at > 0 && v < (axis == 0 ? cand[at - 1].x : cand[at - 1].y); --at) cand[at] = cand[at - 1];
+    cand[c++] = pt_[mid];
+    for (std::uint8_t k = 0; k < a; ++k) cand[c++] = pt_[crosser[k]];
+    for (std::uint8_t k = 0; k < m; ++k) cand[c++] = pt_[other[k]];
+    for (std::uint8_t k = 1; k < c; ++k) {
+        const Point p = cand[k];
+        std::uint8_t at = k;
+        for (; at > 0 && p.*coord < cand[at - 1].*coord; --at) cand[at] = cand[at - 1];
         cand[at] = p;
-    };
-    add(pt_[mid]);
-    for (std::uint8_t k = 0; k < a; ++k) add(pt_[crosser[k]]);
-    for (std::uint8_t k = 0; k < m; ++k) add(pt_[other[k]]);
-    // Left crossers: the a smallest go to the crossers' places, the rest to the right's.
-    // Right crossers: the a smallest to the left side's places, the rest to the crossers'.
-    const AgentIndex* low_places = left ? crosser : other;
-    const AgentIndex* high_places = left ? other : crosser;
+    }
+    // The lowest candidates go to the places left of mid (the crossers' on the left, the other
+    // side's on the right), the next to mid, the rest to the places right of it.
+    const AgentIndex* const low_places = left ? crosser : other;
+    const AgentIndex* const high_places = left ? other : crosser;
     const std::uint8_t lows = left ? a : m;
-    const std::uint8_t highs = left ? m : a;
     std::uint8_t k = 0;
     for (std::uint8_t q = 0; q < lows; ++q) pt_[low_places[q]] = cand[k++];
     pt_[mid] = cand[k++];
-    for (std::uint8_t q = 0; q < highs; ++q) pt_[high_places[q]] = cand[k++];
+    for (std::uint8_t q = 0; k < c; ++q) pt_[high_places[q]] = cand[k++];
     return true;
 }
 
