@@ -64,7 +64,13 @@ void fill(float v, std::uint8_t n, float* c) {
 }  // namespace
 
 void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
-                     const Location* const* vary, std::uint8_t n, float* out) {
+                     const Location* const* vary, std::uint8_t count, float* out) {
+    // Wide builds run every column operation over the whole batch, a constant trip count the
+    // compiler turns into vector code; columns are then written in full (lanes past `count`
+    // hold 0 and compute harmless values nobody reads). The firmware's 8-wide batches run over
+    // `count` only: a domain of 2 members costs 2 lanes, not 8.
+    constexpr bool kFullWidth = kExprBatch > 8;
+    const std::uint8_t n = kFullWidth ? kExprBatch : count;
     float col[kMaxExprStack][kExprBatch];
     std::uint8_t top = 0;
     const ExprOp* op = spec.ops + e.begin;
@@ -74,7 +80,9 @@ void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
             case ExprCode::Const: fill(op->value, n, col[top++]); break;
             case ExprCode::Attr:
                 if (op->var == var) {
-                    gather(vary, op->attr, n, col[top++]);
+                    gather(vary, op->attr, count, col[top]);
+                    fill(0.0f, static_cast<std::uint8_t>(n - count), col[top] + count);
+                    ++top;
                 } else {
                     fill(attribute(snap.at(env[op->var]), op->attr), n, col[top++]);
                 }
@@ -82,13 +90,14 @@ void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
             case ExprCode::Dist: {
                 const Location& fa = snap.at(env[op->var]);
                 const Location& fb = snap.at(env[op->var2]);
-                for (std::uint8_t j = 0; j < n; ++j) {
+                for (std::uint8_t j = 0; j < count; ++j) {
                     const Location& la = op->var == var ? *vary[j] : fa;
                     const Location& lb = op->var2 == var ? *vary[j] : fb;
                     const float dx = la.x_m - lb.x_m;
                     const float dy = la.y_m - lb.y_m;
                     col[top][j] = std::sqrt(dx * dx + dy * dy);
                 }
+                fill(0.0f, static_cast<std::uint8_t>(n - count), col[top] + count);
                 ++top;
                 break;
             }
@@ -147,11 +156,11 @@ void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
         }
     }
     if (top == 0) {
-        fill(0.0f, n, out);
+        fill(0.0f, count, out);
         return;
     }
     const float* const r = col[top - 1];
-    for (std::uint8_t j = 0; j < n; ++j) out[j] = r[j];
+    for (std::uint8_t j = 0; j < count; ++j) out[j] = r[j];
 }
 
 }  // namespace fleet::monitor

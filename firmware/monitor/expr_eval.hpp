@@ -18,12 +18,12 @@ float eval_expr(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const
 /// 255 slots per binder) take 32, so a long row pays the dispatch per operation a quarter as often.
 constexpr std::uint8_t kExprBatch = kMaxSlots <= 255 ? 8 : 32;
 
-/// Columnar evaluation (README §2.2): out[j] = eval_expr(spec, e, snap, env') for j < n <=
+/// Columnar evaluation (README §2.2): out[j] = eval_expr(spec, e, snap, env') for j < count <=
 /// kExprBatch, where env' is env with variable `var` bound to the location *vary[j]. Each
 /// operation runs over the whole batch in one loop, so the interpreter's dispatch is paid once
 /// per operation and batch instead of once per environment. The same float operations in the
 /// same order as eval_expr: the results are bit-identical.
 void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
-                     const Location* const* vary, std::uint8_t n, float* out);
+                     const Location* const* vary, std::uint8_t count, float* out);
 
 }  // namespace fleet::monitor

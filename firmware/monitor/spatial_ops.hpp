@@ -1,6 +1,7 @@
 #pragma once
 // Robustness of the spatial operators from their member values (README §1.4, paper §2.2).
 #include <cstdint>
+#include <limits>
 
 #include "monitor/compiled_spec.hpp"
 #include "monitor/order_statistic.hpp"
@@ -12,21 +13,37 @@ namespace fleet::monitor {
 /// C^op over the child robustness of the n members (values reordered). Monotone in every
 /// value, so applying it to lower and to upper bounds gives bounds.
 inline float count_robustness(CountOp op, float param, Cell* values, std::uint16_t n) {
-    // A NaN member has no order: the result is NaN (undefined), never a verdict.
+    // A NaN member has no order: the result is NaN (undefined), never a verdict. min and max
+    // note it in the same pass (they run over every member each sample); the others check first.
+    switch (op) {
+        case CountOp::Min: {
+            float r = kPosInf;
+            bool nan = false;
+            for (std::uint16_t i = 0; i < n; ++i) {
+                const float v = values[i].f;
+                nan = nan || v != v;
+                r = v < r ? v : r;
+            }
+            return nan ? std::numeric_limits<float>::quiet_NaN() : r;
+        }
+        case CountOp::Max: {
+            float r = kNegInf;
+            bool nan = false;
+            for (std::uint16_t i = 0; i < n; ++i) {
+                const float v = values[i].f;
+                nan = nan || v != v;
+                r = v > r ? v : r;
+            }
+            return nan ? std::numeric_limits<float>::quiet_NaN() : r;
+        }
+        default: break;
+    }
     for (std::uint16_t i = 0; i < n; ++i) {
         if (values[i].f != values[i].f) return values[i].f;
     }
     switch (op) {
-        case CountOp::Min: {
-            float r = kPosInf;
-            for (std::uint16_t i = 0; i < n; ++i) r = values[i].f < r ? values[i].f : r;
-            return r;
-        }
-        case CountOp::Max: {
-            float r = kNegInf;
-            for (std::uint16_t i = 0; i < n; ++i) r = values[i].f > r ? values[i].f : r;
-            return r;
-        }
+        case CountOp::Min:
+        case CountOp::Max: break;  // above
         case CountOp::Sum: return order_statistic(values, n, ceil_tolerant(param));
         case CountOp::Avg: return order_statistic(values, n, ceil_tolerant(param * static_cast<float>(n)));
         case CountOp::AtLeast:

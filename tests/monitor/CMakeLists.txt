@@ -42,6 +42,10 @@ target_compile_definitions(fleet_monitor_testkit_wide PUBLIC FLEET_SPECS_DIR="${
 fleet_add_cpputest(test_monitor_wide_population LABEL monitor
     SOURCES test_wide_population.cpp
     LIBS fleet_monitor_testkit_wide)
+# The batched paths once more in the wide build: 32-wide batches over full-width columns.
+fleet_add_cpputest(test_monitor_batch_eval_wide LABEL monitor
+    SOURCES test_batch_eval.cpp
+    LIBS fleet_monitor_testkit_wide)
 
 # tools/spec_table's C++ constant equals the run-time load (what the flash images embed).
 foreach(variant All Subset)
