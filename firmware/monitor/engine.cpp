@@ -23,6 +23,19 @@ std::uint32_t max_u(std::uint32_t a, std::uint32_t b) { return a > b ? a : b; }
 float min_f(float a, float b) { return a < b ? a : b; }
 float max_f(float a, float b) { return a > b ? a : b; }
 
+// F (max) / G (min) at its next output time from the seen part's extremum and the child's
+// interval at the next unseen time q (README §2.5); `only`: q is the last unseen time.
+Interval window_interval(bool is_max, bool only, float seen, const Interval& c) {
+    if (is_max) return Interval{max_f(seen, c.lo), only ? max_f(seen, c.hi) : kPosInf};
+    return Interval{only ? min_f(seen, c.lo) : kNegInf, min_f(seen, c.hi)};
+}
+
+// The deque front, or the identity of sup/inf when nothing was seen.
+float window_seen(Cell* state, std::uint32_t window, bool is_max) {
+    const MonoDeque dq(state, window, is_max);
+    return dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();
+}
+
 std::uint32_t cells_for(std::uint64_t n) { return n > 0x7FFFFFFFull ? 0x7FFFFFFFu : static_cast<std::uint32_t>(n); }
 
 // Cells of one recorded member mask: only the words that cover the layout's slots.
@@ -532,10 +545,7 @@ Engine::WindowBoundShape Engine::window_bound_shape(const Stream& s, const Node&
 
 Interval Engine::window_bound(const Stream& s, std::uint32_t inst, const WindowBoundShape& w, const Interval& c) const {
     const bool is_max = s.kind == Kind::Eventually;
-    const MonoDeque dq(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
-    const float seen = dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();
-    if (is_max) return Interval{max_f(seen, c.lo), w.only ? max_f(seen, c.hi) : kPosInf};
-    return Interval{w.only ? min_f(seen, c.lo) : kNegInf, min_f(seen, c.hi)};
+    return window_interval(is_max, w.only, window_seen(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max), c);
 }
 
 Interval Engine::bound_until(const Stream& s, std::uint32_t inst) const {
@@ -598,6 +608,8 @@ std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, st
         const bool known = w.in_window && w.q < cc.next_out;  // the child's value at q is final
         const bool open = w.in_window && !known && cc.kind == Kind::Sample;
         const RingRow row = known ? ring_row(cc, w.q) : RingRow{nullptr, 0};
+        const bool is_max = c.kind == Kind::Eventually;
+        Cell* const state = arena_.at(c.state_off);
         for_each_slot(m, [&](SlotIndex slot) {
             const std::uint32_t inst = first + slot;
             Interval ci{kNegInf, kPosInf};
@@ -606,7 +618,8 @@ std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, st
             } else if (w.in_window && !open) {
                 ci = value_or_bound(c.child[0], inst, w.q);
             }
-            const Interval b = window_bound(c, inst, w, ci);
+            const float seen = window_seen(state + inst * c.state_stride, c.window, is_max);
+            const Interval b = window_interval(is_max, w.only, seen, ci);
             lo[count].f = b.lo;
             hi[count].f = b.hi;
             ++count;
