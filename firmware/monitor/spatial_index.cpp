@@ -220,8 +220,9 @@ void SpatialIndex::query(TypeMask types, const SlotLayout& layout, float cx, flo
                          SlotMask& out) const {
     const float d1_sq = d1_m * d1_m;
     const float d2_sq = d2_m * d2_m;
-    for (std::uint8_t k = 0; k < kTypeCount; ++k) {
-        if (((static_cast<unsigned>(types) >> k) & 1u) == 0) continue;
+    // Only the types in the set (usually one): their bits, not every type.
+    for (unsigned bits = static_cast<unsigned>(types) & kAllTypes; bits != 0; bits &= bits - 1u) {
+        const std::uint8_t k = static_cast<std::uint8_t>(__builtin_ctz(bits));
         const LocType t = static_cast<LocType>(k);
         if (layout.count(t) == 0) continue;
         tree_[k].query(cx, cy, d1_sq, d2_sq, layout.offset(t), out);
