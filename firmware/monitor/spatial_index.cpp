@@ -178,9 +178,21 @@ void KdTree::query(float cx, float cy, float d1_sq, float d2_sq, SlotIndex slot_
     Range r{0, n_, 0};
     for (;;) {
         if (r.hi - r.lo <= kLeaf) {  // a bucket: test every point
-            for (AgentIndex i = r.lo; i < r.hi; ++i) {
-                if (in_annulus(pt_[i].x, pt_[i].y, cx, cy, d1_sq, d2_sq))
-                    out.set(static_cast<std::uint32_t>(slot_offset + pt_[i].index));
+            if constexpr (kBranchFreeBuckets) {
+                // Collected without a branch on each test (whether a point of a bucket the
+                // domain cuts is a member is a coin toss a branch predictor misses), then set.
+                AgentIndex hit[kLeaf];
+                std::uint8_t hits = 0;
+                for (AgentIndex i = r.lo; i < r.hi; ++i) {
+                    hit[hits] = pt_[i].index;
+                    hits = static_cast<std::uint8_t>(hits + (in_annulus(pt_[i].x, pt_[i].y, cx, cy, d1_sq, d2_sq) ? 1u : 0u));
+                }
+                for (std::uint8_t h = 0; h < hits; ++h) out.set(static_cast<std::uint32_t>(slot_offset + hit[h]));
+            } else {
+                for (AgentIndex i = r.lo; i < r.hi; ++i) {
+                    if (in_annulus(pt_[i].x, pt_[i].y, cx, cy, d1_sq, d2_sq))
+                        out.set(static_cast<std::uint32_t>(slot_offset + pt_[i].index));
+                }
             }
             if (top == 0) return;
             r = stack[--top];

@@ -85,6 +85,10 @@ public:
     /// Ranges of at most kLeaf points are not split further but scanned (fewer levels to
     /// build and to walk; a scan of 8 points costs about what one more level would).
     static constexpr AgentIndex kLeaf = 8;
+    /// Wide host builds test a bucket's points without a branch per point (bench_monitor,
+    /// phi1 at 10 000 agents: 7 % faster on x86-64); the Cortex-M4 has no branch predictor to
+    /// miss, and there the branch-free form costs more instructions (phi1-phi4 +460 per step).
+    static constexpr bool kBranchFreeBuckets = kMaxSlots > 255;
     /// Levels of a tree of kMaxPerType points: ceil(log2(kMaxPerType + 1)).
     static constexpr std::uint8_t kLevels = [] {
         std::uint8_t l = 0;
