@@ -63,13 +63,14 @@ void fill(float v, std::uint8_t n, float* c) {
 
 }  // namespace
 
-void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
-                     const Location* const* vary, std::uint8_t count, float* out) {
-    // Wide builds run every column operation over the whole batch, a constant trip count the
-    // compiler turns into vector code; columns are then written in full (lanes past `count`
-    // hold 0 and compute harmless values nobody reads). The firmware's 8-wide batches run over
-    // `count` only: a domain of 2 members costs 2 lanes, not 8.
-    constexpr bool kFullWidth = kExprBatch > 8;
+// kFullWidth: every column operation runs over the whole batch, a constant trip count the
+// compiler turns into vector code; columns are then written in full (lanes past `count` hold 0
+// and compute harmless values nobody reads). Otherwise over `count` lanes only.
+namespace {
+
+template <bool kFullWidth>
+void eval_columns(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
+                  const Location* const* vary, std::uint8_t count, float* out) {
     const std::uint8_t n = kFullWidth ? kExprBatch : count;
     float col[kMaxExprStack][kExprBatch];
     std::uint8_t top = 0;
@@ -161,6 +162,21 @@ void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
     }
     const float* const r = col[top - 1];
     for (std::uint8_t j = 0; j < count; ++j) out[j] = r[j];
+}
+
+}  // namespace
+
+void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
+                     const Location* const* vary, std::uint8_t count, float* out) {
+    // Full width only for wide builds' long batches: a domain of 3 members must not cost 32
+    // lanes, and the firmware's batches of 8 are short anyway.
+    if constexpr (kExprBatch > 8) {
+        if (count > 8) {
+            eval_columns<true>(spec, e, snap, env, var, vary, count, out);
+            return;
+        }
+    }
+    eval_columns<false>(spec, e, snap, env, var, vary, count, out);
 }
 
 }  // namespace fleet::monitor
