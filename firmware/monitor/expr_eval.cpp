@@ -68,8 +68,10 @@ void fill(float v, std::uint8_t n, float* c) {
 // and compute harmless values nobody reads). Otherwise over `count` lanes only.
 namespace {
 
+// Inlined into eval_expr_batch: on the firmware (one instance) a call between the two would
+// cost an 8-argument call per batch.
 template <bool kFullWidth>
-void eval_columns(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
+[[gnu::always_inline]] inline void eval_columns(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
                   const Location* const* vary, std::uint8_t count, float* out) {
     const std::uint8_t n = kFullWidth ? kExprBatch : count;
     float col[kMaxExprStack][kExprBatch];
