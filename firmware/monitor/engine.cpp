@@ -8,6 +8,7 @@
 #include "monitor/engine.hpp"
 
 #include "monitor/domain_query.hpp"
+#include "monitor/expr_eval.hpp"
 #include "monitor/sliding_window.hpp"
 #include "monitor/spatial_ops.hpp"
 
@@ -21,6 +22,19 @@ std::uint32_t min_u(std::uint32_t a, std::uint32_t b) { return a < b ? a : b; }
 std::uint32_t max_u(std::uint32_t a, std::uint32_t b) { return a > b ? a : b; }
 float min_f(float a, float b) { return a < b ? a : b; }
 float max_f(float a, float b) { return a > b ? a : b; }
+
+// F (max) / G (min) at its next output time from the seen part's extremum and the child's
+// interval at the next unseen time q (README §2.5); `only`: q is the last unseen time.
+Interval window_interval(bool is_max, bool only, float seen, const Interval& c) {
+    if (is_max) return Interval{max_f(seen, c.lo), only ? max_f(seen, c.hi) : kPosInf};
+    return Interval{only ? min_f(seen, c.lo) : kNegInf, min_f(seen, c.hi)};
+}
+
+// The deque front, or the identity of sup/inf when nothing was seen.
+float window_seen(Cell* state, std::uint32_t window, bool is_max) {
+    const MonoDeque dq(state, window, is_max);
+    return dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();
+}
 
 std::uint32_t cells_for(std::uint64_t n) { return n > 0x7FFFFFFFull ? 0x7FFFFFFFu : static_cast<std::uint32_t>(n); }
 
@@ -319,17 +333,15 @@ void Engine::run(Stream& s, std::uint32_t k, const Snapshot* snap) {
                 s.next_out = k + 1;
                 return;
             }
-            LocRef env[kMaxBinderDepth] = {};
             const RingRow out = ring_row(s, k);
-            for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
-                decode(s, inst, env);
-                float v = instant_.eval(s.ast, env, *snap, index_);
-                if (v != v) {  // NaN: no order, so no window may see it; the formula is undefined
-                    ++nan_values_;
-                    reports_[s.formula].undefined = true;
-                    v = kNegInf;
+            if (s.depth > 0 && spec_->nodes[s.ast].kind == NodeKind::Pred) {
+                run_sample_rows(s, *snap, out);
+            } else {
+                LocRef env[kMaxBinderDepth] = {};
+                for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
+                    decode(s, inst, env);
+                    out[inst] = checked(s, instant_.eval(s.ast, env, *snap, index_));
                 }
-                out[inst] = v;
             }
             s.next_out = k + 1;
             return;
@@ -357,6 +369,47 @@ void Engine::run(Stream& s, std::uint32_t k, const Snapshot* snap) {
         case Kind::Always: run_temporal(s, k); return;
         case Kind::Until: run_until(s, k); return;
         case Kind::Count: run_count(s, k, snap); return;
+    }
+}
+
+float Engine::checked(const Stream& s, float v) {
+    if (v != v) {  // NaN: no order, so no window may see it; the formula is undefined
+        ++nan_values_;
+        reports_[s.formula].undefined = true;
+        return kNegInf;
+    }
+    return v;
+}
+
+// A predicate under binders: instances i*m .. i*m + m - 1 (m the innermost binder's slots)
+// share the outer variables, so the outer environment is decoded once per row and the
+// predicate evaluated for the row's locations in batches (eval_expr_batch), not once per
+// instance through the recursive evaluator.
+void Engine::run_sample_rows(const Stream& s, const Snapshot& snap, const RingRow& out) {
+    const std::uint8_t inner = static_cast<std::uint8_t>(s.depth - 1u);
+    const SlotLayout& layout = layouts_[s.binder[inner]];
+    const std::uint32_t m = layout.size();
+    const ExprRef e = spec_->nodes[s.ast].expr;
+    LocRef env[kMaxBinderDepth] = {};
+    for (std::uint32_t row = 0; m > 0 && row < s.instances; row += m) {
+        decode(s, row, env);
+        // The row's locations in slot order: the layout's types one after another.
+        std::uint8_t type = 0;
+        AgentIndex index = 0;
+        for (std::uint32_t j0 = 0; j0 < m; j0 += kExprBatch) {
+            const std::uint8_t n = static_cast<std::uint8_t>(m - j0 < kExprBatch ? m - j0 : kExprBatch);
+            const Location* batch[kExprBatch];
+            for (std::uint8_t j = 0; j < n; ++j) {
+                while (index >= layout.count(static_cast<LocType>(type))) {
+                    ++type;
+                    index = 0;
+                }
+                batch[j] = &snap.of_type(static_cast<LocType>(type))[index++];
+            }
+            float v[kExprBatch];
+            eval_expr_batch(*spec_, e, snap, env, inner, batch, n, v);
+            for (std::uint8_t j = 0; j < n; ++j) out[row + j0 + j] = checked(s, v[j]);
+        }
     }
 }
 
@@ -470,6 +523,7 @@ void Engine::load_mask(const Stream& s, const SlotLayout& layout, std::uint32_t 
     const std::uint32_t words = mask_words(layout);
     const Cell* src = arena_.at(s.mask_off + (inst * s.mask_len + t % s.mask_len) * words);
     m.words = static_cast<std::uint16_t>(words);
+    m.unlist();
     for (std::uint32_t w = 0; w < words; ++w) m.word[w] = src[w].u;
 }
 
@@ -501,23 +555,31 @@ Interval Engine::bound(const Stream& s, std::uint32_t inst) const {
         }
         case Kind::Eventually:
         case Kind::Always: {
-            const Node& n = spec_->nodes[s.ast];
-            const bool is_max = s.kind == Kind::Eventually;
-            MonoDeque dq(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
-            // Seen part [t + a, next_in): the deque front. Unseen part [max(t + a, next_in), t + b]:
-            // the child's next value (its own bounds) and, before it, nothing known.
-            const float seen = dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();
-            const std::uint32_t q = s.next_in;
-            const bool in_window = q >= t + n.a_ticks && q <= t + n.b_ticks;
-            const bool only = in_window && q == t + n.b_ticks;
-            const Interval c = in_window ? value_or_bound(s.child[0], inst, q) : Interval{kNegInf, kPosInf};
-            if (is_max) return Interval{max_f(seen, c.lo), only ? max_f(seen, c.hi) : kPosInf};
-            return Interval{only ? min_f(seen, c.lo) : kNegInf, min_f(seen, c.hi)};
+            const WindowBoundShape w = window_bound_shape(s, spec_->nodes[s.ast]);
+            const Interval c = w.in_window ? value_or_bound(s.child[0], inst, w.q) : Interval{kNegInf, kPosInf};
+            return window_bound(s, inst, w, c);
         }
         case Kind::Until: return bound_until(s, inst);
         case Kind::Count: return bound_count(s, inst);
     }
     return Interval{kNegInf, kPosInf};
+}
+
+// F/G at its next output time t: the seen part [t + a, next_in) is the deque front; of the
+// unseen part [max(t + a, next_in), t + b] only the child's next value q = next_in is bounded
+// (its own bounds), nothing is known beyond it.
+Engine::WindowBoundShape Engine::window_bound_shape(const Stream& s, const Node& n) const {
+    const std::uint32_t t = s.next_out;
+    WindowBoundShape w;
+    w.q = s.next_in;
+    w.in_window = w.q >= t + n.a_ticks && w.q <= t + n.b_ticks;
+    w.only = w.in_window && w.q == t + n.b_ticks;
+    return w;
+}
+
+Interval Engine::window_bound(const Stream& s, std::uint32_t inst, const WindowBoundShape& w, const Interval& c) const {
+    const bool is_max = s.kind == Kind::Eventually;
+    return window_interval(is_max, w.only, window_seen(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max), c);
 }
 
 Interval Engine::bound_until(const Stream& s, std::uint32_t inst) const {
@@ -549,6 +611,64 @@ Interval Engine::bound_until(const Stream& s, std::uint32_t inst) const {
     return Interval{min_f(gi.lo, ri.lo), min_f(gi.hi, ri.hi)};
 }
 
+// value_or_bound(child, first + slot, t) for every member slot of m, into lo[i], hi[i] (i-th
+// member): the case analysis on the child (final value, Sample, F/G) is done once for all members,
+// not once per member through bound(); a C^op over n agents asks this for n instances every
+// sample (phi2, phi4).
+std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, std::uint32_t t, const SlotMask& m, Cell* lo,
+                                    Cell* hi) const {
+    const Stream& c = streams_[child];
+    std::uint16_t count = 0;
+    if (t < c.next_out) {
+        const RingRow row = ring_row(c, t);
+        for_each_slot(m, [&](SlotIndex slot) {
+            lo[count].f = hi[count].f = row[first + slot];
+            ++count;
+        });
+        return count;
+    }
+    if (c.kind == Kind::Sample) {  // its next value is the next sample
+        for_each_slot(m, [&](SlotIndex) {
+            lo[count].f = kNegInf;
+            hi[count].f = kPosInf;
+            ++count;
+        });
+        return count;
+    }
+    if (c.kind == Kind::Eventually || c.kind == Kind::Always) {
+        const Node& n = spec_->nodes[c.ast];
+        const WindowBoundShape w = window_bound_shape(c, n);
+        const Stream& cc = streams_[c.child[0]];
+        const bool known = w.in_window && w.q < cc.next_out;  // the child's value at q is final
+        const bool open = w.in_window && !known && cc.kind == Kind::Sample;
+        const RingRow row = known ? ring_row(cc, w.q) : RingRow{nullptr, 0};
+        const bool is_max = c.kind == Kind::Eventually;
+        Cell* const state = arena_.at(c.state_off);
+        for_each_slot(m, [&](SlotIndex slot) {
+            const std::uint32_t inst = first + slot;
+            Interval ci{kNegInf, kPosInf};
+            if (known) {
+                ci.lo = ci.hi = row[inst];
+            } else if (w.in_window && !open) {
+                ci = value_or_bound(c.child[0], inst, w.q);
+            }
+            const float seen = window_seen(state + inst * c.state_stride, c.window, is_max);
+            const Interval b = window_interval(is_max, w.only, seen, ci);
+            lo[count].f = b.lo;
+            hi[count].f = b.hi;
+            ++count;
+        });
+        return count;
+    }
+    for_each_slot(m, [&](SlotIndex slot) {
+        const Interval b = value_or_bound(child, first + slot, t);
+        lo[count].f = b.lo;
+        hi[count].f = b.hi;
+        ++count;
+    });
+    return count;
+}
+
 Interval Engine::bound_count(const Stream& s, std::uint32_t inst) const {
     const Node& n = spec_->nodes[s.ast];
     const std::uint32_t t = s.next_out;
@@ -562,13 +682,7 @@ Interval Engine::bound_count(const Stream& s, std::uint32_t inst) const {
     }
     Cell* lo = arena_.at(s.aux_off);
     Cell* hi = lo + layout.size();
-    std::uint16_t count = 0;
-    for_each_slot(m, [&](SlotIndex slot) {
-        const Interval b = value_or_bound(s.child[0], inst * layout.size() + slot, t);
-        lo[count].f = b.lo;
-        hi[count].f = b.hi;
-        ++count;
-    });
+    const std::uint16_t count = member_bounds(s.child[0], inst * layout.size(), t, m, lo, hi);
     const CountOp op = static_cast<CountOp>(n.op);
     return Interval{count_robustness(op, n.param, lo, count), count_robustness(op, n.param, hi, count)};
 }
