@@ -8,7 +8,7 @@
 #    supervisor (--restart); UGV 2 hangs (SIGSTOP) 6 s in and continues 2 s later. Checked: every
 #    verdict known and the report has a row per formula; every vehicle node rejected for a bad CRC
 #    exactly the corrupted frames it was served; UGV 1 and UGV 2 declared lost 3 ticks after their
-#    last answer, UGV 1's restart answered in the tick it first heard, both back, no node lost at
+#    last answer, UGV 1's restart back with its first answer in time, both back, no node lost at
 #    the end; every node exited cleanly; the step records read without input problems.
 # B. No faults, but 5 s of random frames flooding the bus: the traces and the report equal the
 #    in-process run's byte for byte.
@@ -39,9 +39,10 @@ cat "$work/mission.log"
 timing_rc=$?
 tail -n 3 "$work/timing.log"
 fail=0
-/usr/bin/python3 - "$work/run" "$work/mission.log" "$rc" "$timing_rc" <<'PY' || fail=1
-import csv, pathlib, re, sys
+/usr/bin/python3 - "$work/run" "$work/mission.log" "$rc" "$timing_rc" "$root" <<'PY' || fail=1
+import csv, pathlib, re, subprocess, sys
 out, log, rc = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]).read_text(), int(sys.argv[3])
+ROOT = pathlib.Path(sys.argv[5])
 bad = []
 if int(sys.argv[4]) not in (0, 1):
     bad.append(f"timing report exit {sys.argv[4]} (its inputs have problems)")
@@ -90,9 +91,28 @@ else:
     if int(before[-1][1]) != 3:
         bad.append(f"ugv 1 declared lost after {before[-1][1]} silent ticks, want 3")
     rejoin = after[0]
-    print(f"ugv 1: declared lost at tick {before[-1][0]}, restarted process first heard tick {first}, answered again at tick {rejoin}")
-    if not 0 <= rejoin - first <= 3:
-        bad.append(f"ugv 1 rejoined {rejoin - first} ticks after its restart heard its first SYNC, want <= 3")
+    # The time master does not wait for a lost node, so a restarted process that starts slowly
+    # answers its first SYNCs after their ticks ended (late); it rejoins with its first answer
+    # in time: the first UGV_Setpoint_01 on the bus whose TickEcho is the tick of the SYNC before
+    # it (from the recorder's bus log; an answer lost to the injected faults costs a tick more).
+    decoded = subprocess.run(["/usr/bin/python3", str(ROOT / "tools" / "dbc" / "candump_decode.py"), str(out / "bus.log")],
+                             stdout=subprocess.PIPE, text=True).stdout
+    tick, in_time = -1, None
+    for line in decoded.splitlines():
+        m = re.search(r" SIM_Sync .*\bTick=(\d+)", line)
+        if m:
+            tick = int(m.group(1))
+            continue
+        m = re.search(r" UGV_Setpoint_01 .*\bTickEcho=(\d+)", line)
+        if m and tick >= first and int(m.group(1)) == tick % 256:
+            in_time = tick
+            break
+    print(f"ugv 1: declared lost at tick {before[-1][0]}, restarted process first heard tick {first}, "
+          f"first answer in time at tick {in_time}, answered again at tick {rejoin}")
+    if in_time is None:
+        bad.append("ugv 1's restarted process never answered a SYNC in time")
+    elif not 0 <= rejoin - in_time <= 3:
+        bad.append(f"ugv 1 rejoined {rejoin - in_time} ticks after its first answer in time, want 0 (<= 3 with loss)")
 # The hang: declared lost after 3 silent ticks, back once continued.
 lost, back = events("ugv 2")
 if "stopped ugv_2" not in log or "continued ugv_2" not in log:
