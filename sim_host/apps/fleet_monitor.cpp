@@ -47,9 +47,10 @@ int main(int argc, char** argv) {
     fleet::sim::install_stop_handlers();
     hal::lnx::PosixClock clock;
     // The node's own step counters (exit line, status frames) on the clock its steps are
-    // judged on: thread CPU time in lockstep, the wall clock in real time (apps/step_timing.hpp).
-    sim::ThreadCpuClock cpu_clock;
-    const hal::Clock& step_clock = sim::realtime_requested(args) ? static_cast<const hal::Clock&>(clock) : cpu_clock;
+    // judged on: thread CPU time in lockstep, the wall clock in real time (apps/step_timing.hpp),
+    // sharing the loop's reads of each step.
+    sim::NodeLoop loop(args, s, "monitor", 0, clock);
+    const hal::Clock& step_clock = loop.step_clock();
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
     fleet::sim::batch_as_node(port, secoc.on);
@@ -72,7 +73,6 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "fleet_monitor: %s\n", port.last_error());
         return 2;
     }
-    sim::NodeLoop loop(args, s, "monitor", 0, clock);
     fleet::sim::touch_ready_file(args.get("--ready-file"));
     hal::CanFrame f;
     while (!fleet::sim::stop_requested() && !node->finished()) {

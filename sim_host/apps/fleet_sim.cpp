@@ -113,14 +113,14 @@ int main(int argc, char** argv) {
     }
     // The monitor's final report answers the last SYNC. Over a bus the end is repeated
     // kEndRepeats times whether or not the report is in: a node process exits on the first end
-    // it hears, and one that lost it would otherwise wait for a SYNC that never comes. A repeat
-    // waits for the report or the monitor's answer to it (it may close its engine over several
-    // ends, docs/design.md §6), at most 1 s.
+    // it hears, and one that lost it would otherwise wait for a SYNC that never comes. Each end
+    // waits for the monitor's answer to it (MON_Status, its last frame: it may close its engine
+    // over several ends, docs/design.md §6), at most 1 s; once the report is in, none waits.
     for (int r = 0; r <= SimCore::kEndRepeats && !fleet::sim::stop_requested(); ++r) {
         if (r > 0) core.send_sync(ticks - 1 + r);
         if (r > 0 && core.end_reported()) continue;
         const hal::TimeNs end = clock.now_ns() + 1000 * hal::kNsPerMs;
-        const auto answered = [&] { return r > 0 && (core.end_reported() || core.outputs_complete(ticks - 1 + r)); };
+        const auto answered = [&] { return core.outputs_complete(ticks - 1 + r); };
         while (!fleet::sim::stop_requested() && !answered() && bus.receive_until(f, end) == hal::CanStatus::Ok) {
             core.on_frame(f, clock.now_ns());
         }

@@ -11,6 +11,7 @@
 #include "apps/cli_args.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime.hpp"
+#include "apps/shared_step_clock.hpp"
 #include "apps/slow_step.hpp"
 #include "apps/step_timing.hpp"
 #include "hal/can_port.hpp"
@@ -30,7 +31,7 @@ public:
           realtime_(realtime_requested(args)), rt_mode_(realtime_ ? enter_realtime() : "none"),
           timing_(args.get("--timing"), role, index, period_ns_, realtime_ ? "realtime" : "lockstep", rt_mode_,
                   static_cast<std::size_t>(s.t_f_s * 1000.0 / s.tick_period_ms) + 2),
-          slow_step_(role, index) {
+          step_clock_(realtime_ ? clock_ : static_cast<const hal::Clock&>(cpu_clock_)), slow_step_(role, index) {
         if (realtime_) std::fprintf(stderr, "%s %ld: real-time mode %s\n", role_, index_, rt_mode_.c_str());
     }
 
@@ -80,8 +81,11 @@ public:
         }
         last_tick_ = tick;
         // Wall clock read outside the CPU clock: the wall interval encloses the CPU interval.
-        const hal::TimeNs start = clock_.now_ns();
-        const hal::TimeNs cpu_start = cpu_clock_.now_ns();
+        // The firmware's own step clock (step_clock()) shares the reads of the clock it is:
+        // the start in either mode, the end in lockstep (in real time the wall end must come
+        // after the CPU end).
+        const hal::TimeNs start = realtime_ ? step_clock_.begin_step() : clock_.now_ns();
+        const hal::TimeNs cpu_start = realtime_ ? cpu_clock_.now_ns() : step_clock_.begin_step();
         if (!released_) {
             released_ = true;
             first_release_ns_ = start;
@@ -89,15 +93,20 @@ public:
         }
         const long k = tick - first_tick_;
         on_frame();
-        slow_step_.burn_if(k);
-        const hal::TimeNs cpu_end = cpu_clock_.now_ns();
-        const hal::TimeNs end = clock_.now_ns();
+        const bool burned = slow_step_.burn_if(k);
+        const hal::TimeNs cpu_end = realtime_ ? cpu_clock_.now_ns() : step_clock_.end_step(burned);
+        const hal::TimeNs end = realtime_ ? step_clock_.end_step(true) : clock_.now_ns();
         step_end_ns_ = end;
         step_end_is_now_ = true;
         next_release_ns_ = first_release_ns_ + static_cast<hal::TimeNs>(k + 1) * period_ns_;
         // Rows count the steps taken; a SYNC the node never heard (lost) has none.
         timing_.record(steps_++, start, end, realtime_ && k >= 0 ? next_release_ns_ : start + period_ns_, cpu_start, cpu_end);
     }
+
+    /// The clock the node's firmware times its steps on: thread CPU time in lockstep, the wall
+    /// clock in real time (the clock its steps are judged on, step_timing.hpp), sharing the
+    /// loop's reads of the same step (shared_step_clock.hpp).
+    const hal::Clock& step_clock() const { return step_clock_; }
 
     /// Writes the timing records; reports late releases.
     bool finish() const {
@@ -116,6 +125,7 @@ private:
     std::string rt_mode_;
     StepTimingLog timing_;
     ThreadCpuClock cpu_clock_;
+    SharedStepClock step_clock_;
     SlowStepInjection slow_step_;  // test-only (FLEET_TEST_SLOW_STEP); idle otherwise
     bool released_ = false;
     hal::TimeNs first_release_ns_ = 0;

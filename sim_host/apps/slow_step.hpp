@@ -41,11 +41,13 @@ public:
     }
 
     /// Inside the timed step `step`: spins until the thread has used the armed CPU time.
-    void burn_if(long step) {
-        if (step != step_) return;
+    /// True when it did.
+    bool burn_if(long step) {
+        if (step != step_) return false;
         ThreadCpuClock cpu;
         const hal::TimeNs until = cpu.now_ns() + cpu_ns_;
         cpu.sleep_until_ns(until);  // spins on the thread's CPU clock
+        return true;
     }
 
 private:

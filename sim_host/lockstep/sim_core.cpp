@@ -104,6 +104,8 @@ void SimCore::send_inputs(int tick) {
 }
 
 void SimCore::send_sync(int tick) {
+    // A repeated end has no inputs before it: its SYNC opens the tick whose answers come now.
+    if (tick > current_tick_) current_tick_ = tick;
     can::SimSync s;
     s.tick = static_cast<std::uint32_t>(tick);
     s.tick_period_ms = static_cast<std::uint16_t>(scenario_.tick_period_ms);

@@ -197,3 +197,43 @@ TEST(NodeLoopTiming, ALostSyncLeavesNoGapAndARepeatedOneNoRow) {
     std::string out;
     LONGS_EQUAL_TEXT(0, run_report(dir, dir + "/report", out), out.c_str());
 }
+
+// The firmware's step clock (NodeLoop::step_clock(), what a node's StepStats read) shares the
+// loop's reads of a step: its first read in a step is the record's CPU start, its last read the
+// record's CPU end, so a node reports the interval the record judges; a step whose firmware
+// reads the clock once (or not at all) ends on a fresh read, never before its start.
+TEST(NodeLoopTiming, TheFirmwaresStepClockReadsTheRecordsInterval) {
+    const std::string dir = kOut + "/shared_clock";
+    std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+    const std::string path = dir + "/ugv_4.csv";
+    unsetenv("FLEET_TEST_SLOW_STEP");
+    std::string timing_path = path;
+    char* argv[] = {const_cast<char*>("test"), const_cast<char*>("--timing"), &timing_path[0], nullptr};
+    const sim::CliArgs args(3, argv);
+    sim::Scenario s;
+    const hal::lnx::PosixClock clock;
+    sim::NodeLoop loop(args, s, "ugv", 4, clock);
+    const hal::Clock& step_clock = loop.step_clock();
+    std::vector<std::uint64_t> first, last;
+    for (std::uint32_t k = 0; k < 30; ++k) {
+        loop.step(sync_frame(7 + k), [&] {
+            const int reads = static_cast<int>(k % 3);  // 0, 1 or 2 reads, as a node's steps do
+            std::uint64_t a = 0, b = 0;
+            volatile double burn = 0;
+            if (reads >= 1) a = static_cast<std::uint64_t>(step_clock.now_ns());
+            for (int i = 0; i < 200000; ++i) burn = burn + i;
+            if (reads >= 2) b = static_cast<std::uint64_t>(step_clock.now_ns());
+            first.push_back(a);
+            last.push_back(b);
+        });
+    }
+    CHECK(loop.finish());
+    std::vector<std::string> header;
+    const std::vector<Row> rows = read_rows(path, header);
+    LONGS_EQUAL(30, rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        CHECK(rows[k].cpu_end >= rows[k].cpu_start);
+        if (k % 3 >= 1) CHECK(first[k] == rows[k].cpu_start);
+        if (k % 3 == 2) CHECK(last[k] == rows[k].cpu_end);
+    }
+}
