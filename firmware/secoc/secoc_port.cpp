@@ -111,6 +111,18 @@ hal::CanStatus SecOcPort::receive_until(hal::CanFrame& out, hal::TimeNs deadline
     }
 }
 
+hal::CanStatus SecOcPort::receive_until_from(hal::CanFrame& out, hal::TimeNs now_ns, hal::TimeNs deadline_ns) {
+    // The caller's reading serves the first wait; a frame this layer keeps (an authenticator,
+    // a rejected one) means time has passed: later waits read the clock below.
+    hal::CanFrame in;
+    for (bool first = true;; first = false) {
+        const hal::CanStatus st =
+            first ? inner_.receive_until_from(in, now_ns, deadline_ns) : inner_.receive_until(in, deadline_ns);
+        if (st != hal::CanStatus::Ok) return st;
+        if (on_frame(in, out) == Handled::HandUp) return hal::CanStatus::Ok;
+    }
+}
+
 hal::CanStatus SecOcPort::set_filters(const hal::CanFilter* filters, std::size_t count) {
     if (count == 0) return inner_.set_filters(filters, 0);
     if (count > kMaxFilters) return hal::CanStatus::TooMany;

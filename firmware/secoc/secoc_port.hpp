@@ -74,6 +74,7 @@ public:
     hal::CanStatus send(const hal::CanFrame& frame) override;
     hal::CanStatus receive(hal::CanFrame& out) override;
     hal::CanStatus receive_until(hal::CanFrame& out, hal::TimeNs deadline_ns) override;
+    hal::CanStatus receive_until_from(hal::CanFrame& out, hal::TimeNs now_ns, hal::TimeNs deadline_ns) override;
     /// The given filters plus, for each one naming a protected ID, the same filter moved to its
     /// authenticator's ID (families and their authenticators are 0x20-aligned alike).
     hal::CanStatus set_filters(const hal::CanFilter* filters, std::size_t count) override;

@@ -53,7 +53,9 @@ public:
         hal::CanStatus st = hal::CanStatus::Timeout;
         for (hal::TimeNs t = now; !stop_requested(); t = clock_.now_ns()) {
             const hal::TimeNs slice_end = t + kStopSliceNs < until ? t + kStopSliceNs : until;
-            st = port.receive_until(f, slice_end);
+            // In lockstep the port waits from this reading (one clock read fewer per tick: a
+            // system call under User-Mode Linux); the own timer's deadline needs a fresh one.
+            st = timer ? port.receive_until(f, slice_end) : port.receive_until_from(f, t, slice_end);
             if (st != hal::CanStatus::Timeout || slice_end >= until) break;
         }
         if (stop_requested() && st == hal::CanStatus::Timeout) return hal::CanStatus::Empty;

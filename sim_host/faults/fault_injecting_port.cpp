@@ -99,6 +99,12 @@ CanStatus FaultInjectingPort::receive(CanFrame& out) {
     }
 }
 
+CanStatus FaultInjectingPort::receive_until_from(CanFrame& out, TimeNs now_ns, TimeNs deadline_ns) {
+    // Without faults the inner port waits directly, from the caller's reading.
+    if (!model_.active()) return inner_.receive_until_from(out, now_ns, deadline_ns);
+    return receive_until(out, deadline_ns);
+}
+
 CanStatus FaultInjectingPort::receive_until(CanFrame& out, TimeNs deadline_ns) {
     if (!model_.active()) return inner_.receive_until(out, deadline_ns);
     for (;;) {

@@ -30,6 +30,7 @@ public:
     hal::CanStatus send(const hal::CanFrame& frame) override { return inner_.send(frame); }
     hal::CanStatus receive(hal::CanFrame& out) override;
     hal::CanStatus receive_until(hal::CanFrame& out, hal::TimeNs deadline_ns) override;
+    hal::CanStatus receive_until_from(hal::CanFrame& out, hal::TimeNs now_ns, hal::TimeNs deadline_ns) override;
     hal::CanStatus set_filters(const hal::CanFilter* filters, std::size_t count) override {
         return inner_.set_filters(filters, count);
     }

@@ -7,7 +7,8 @@
 // The follower (accepting every frame, like the monitor and the simulator) fails unless every
 // tick's frames come in send order before its SYNC, the RTR ones are counted invalid and
 // never returned, it slept at most twice per tick and read its data socket once per tick and
-// once per wait (counted, not timed), and the error frames give
+// once per wait (counted, not timed), read the clock once per wait except for the first wait of
+// a tick, which starts from the reading the caller passed (receive_until_from), and the error frames give
 // bus-off (its send refused and counted) and then a recovery (its send goes out again).
 // The master fails unless its ticks went out in one send call each.
 #include <linux/can.h>
@@ -32,6 +33,20 @@ constexpr std::uint32_t kForeignId = 0x400u;
 constexpr std::uint32_t kAckId = 0x020u;
 constexpr int kData = 40;
 constexpr hal::TimeNs kTimeoutNs = 30 * hal::kNsPerS;
+
+// The port's clock, its reads counted.
+class CountingClock final : public hal::Clock {
+public:
+    hal::TimeNs now_ns() const override {
+        ++reads;
+        return clock_.now_ns();
+    }
+    void sleep_until_ns(hal::TimeNs deadline_ns) override { clock_.sleep_until_ns(deadline_ns); }
+    mutable std::uint32_t reads = 0;
+
+private:
+    hal::lnx::PosixClock clock_;
+};
 
 int fail(const char* what, long tick) {
     std::fprintf(stderr, "batch_peer: FAIL at tick %ld: %s\n", tick, what);
@@ -104,7 +119,8 @@ int run_master(const char* iface, long ticks, const char* ready) {
 
 int run_follower(const char* iface, long ticks, const char* ready) {
     hal::lnx::PosixClock clock;
-    hal::lnx::SocketCanPort port(iface, clock);
+    CountingClock port_clock;
+    hal::lnx::SocketCanPort port(iface, port_clock);
     const hal::CanFilter sync{kSyncId, 0x7FFu, false};
     port.set_wake_filters(&sync, 1);
     port.set_tx_batching(true);
@@ -113,13 +129,20 @@ int run_follower(const char* iface, long ticks, const char* ready) {
     if (r != nullptr) std::fclose(r);
     hal::CanFrame f;
     long foreign = 0;
+    std::uint32_t hinted_waits = 0;  // first waits of a tick, which start from the caller's reading
     for (long t = 0; t < ticks + 2; ++t) {
         int seq = 0;
-        const hal::TimeNs deadline = clock.now_ns() + kTimeoutNs;
-        for (;;) {
-            // As fleet::sim::NodeLoop does: what is already taken first, then the wait.
+        const hal::TimeNs now = clock.now_ns();
+        const hal::TimeNs deadline = now + kTimeoutNs;
+        for (bool first = true;; first = false) {
+            // As fleet::sim::NodeLoop does: what is already taken first, then the wait (from the
+            // caller's reading of the clock for the tick's first one).
             hal::CanStatus st = port.receive(f);
-            if (st == hal::CanStatus::Empty) st = port.receive_until(f, deadline);
+            if (st == hal::CanStatus::Empty) {
+                const std::uint32_t waits_before = port.io_stats().waits;
+                st = first ? port.receive_until_from(f, now, deadline) : port.receive_until(f, deadline);
+                if (first && port.io_stats().waits > waits_before) ++hinted_waits;
+            }
             if (st == hal::CanStatus::Empty) continue;
             if (st != hal::CanStatus::Ok) return fail("timeout or error before SYNC", t);
             std::uint32_t tick = 0;
@@ -167,6 +190,12 @@ int run_follower(const char* iface, long ticks, const char* ready) {
     // few for the error frames. Reading again before each wait would add one per wait.
     if (io.rx_syscalls > static_cast<std::uint32_t>(ticks + 2) + io.waits + static_cast<std::uint32_t>(ticks / 20)) {
         return fail("more data-socket reads than one per tick and one per wait", ticks);
+    }
+    // The port reads its clock before each wait, except before a first one of a tick.
+    std::printf("batch_peer follower: %u clock reads by the port for %u waits, %u of them from the caller's reading\n",
+                port_clock.reads, io.waits, hinted_waits);
+    if (hinted_waits == 0 || port_clock.reads != io.waits - hinted_waits) {
+        return fail("the port read its clock before a wait that had the caller's reading", ticks);
     }
     return 0;
 }

@@ -40,6 +40,13 @@ public:
     virtual CanStatus receive(CanFrame& out) = 0;
     /// Take the next frame, waiting at most until deadline_ns on this port's clock.
     virtual CanStatus receive_until(CanFrame& out, TimeNs deadline_ns) = 0;
+    /// receive_until() for a caller that has just read this port's clock (now_ns): a port may
+    /// take it instead of reading the clock itself before it waits (under User-Mode Linux a
+    /// clock read is a system call); a wait then ends at most that read's age late.
+    virtual CanStatus receive_until_from(CanFrame& out, TimeNs now_ns, TimeNs deadline_ns) {
+        (void)now_ns;
+        return receive_until(out, deadline_ns);
+    }
     /// Replace the acceptance filters (frames matching any filter pass).
     /// count == 0 accepts every frame.
     virtual CanStatus set_filters(const CanFilter* filters, std::size_t count) = 0;

@@ -418,6 +418,14 @@ bool SocketCanPort::drain_wake_socket() {
 }
 
 CanStatus SocketCanPort::receive_until(CanFrame& out, TimeNs deadline_ns) {
+    return wait_for_frame(out, nullptr, deadline_ns);
+}
+
+CanStatus SocketCanPort::receive_until_from(CanFrame& out, TimeNs now_ns, TimeNs deadline_ns) {
+    return wait_for_frame(out, &now_ns, deadline_ns);
+}
+
+CanStatus SocketCanPort::wait_for_frame(CanFrame& out, const TimeNs* caller_now_ns, TimeNs deadline_ns) {
     if (fd_ < 0) return not_open("receive_until");
     // Found empty by the last read and nothing taken since: wait first (see the header).
     for (bool skip_read = rx_found_empty_;; skip_read = false) {
@@ -427,7 +435,9 @@ CanStatus SocketCanPort::receive_until(CanFrame& out, TimeNs deadline_ns) {
             const CanStatus status = receive(out);
             if (status != CanStatus::Empty) return status;
         }
-        const TimeNs now = clock_.now_ns();
+        // The caller's reading serves the first wait; after a wait the clock is read.
+        const TimeNs now = caller_now_ns != nullptr ? *caller_now_ns : clock_.now_ns();
+        caller_now_ns = nullptr;
         if (now >= deadline_ns) return CanStatus::Timeout;
         const TimeNs left = deadline_ns - now;
         timespec timeout{};

@@ -88,6 +88,7 @@ public:
     /// socket's poll returns at once for a frame that came meanwhile; the wake socket's
     /// for a wake frame, the frames that end the wait anyway).
     CanStatus receive_until(CanFrame& out, TimeNs deadline_ns) override;
+    CanStatus receive_until_from(CanFrame& out, TimeNs now_ns, TimeNs deadline_ns) override;
     /// Installs the filters with CAN_RAW_FILTER (see to_kernel_filter()); on a
     /// closed port they are stored and installed by open(). TooMany above
     /// kMaxFilters; Invalid for a null array or id/mask wider than 29 bits;
@@ -112,6 +113,8 @@ public:
     const CanErrorStats& error_stats() const { return errors_; }
 
 private:
+    /// receive_until(); caller_now_ns, when given, is the time for the first wait.
+    CanStatus wait_for_frame(CanFrame& out, const TimeNs* caller_now_ns, TimeNs deadline_ns);
     /// Formats "<what>: <strerror(err)>" into error_ and returns false.
     bool fail_errno(const char* what, int err);
     bool install_filters();
