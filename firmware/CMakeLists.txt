@@ -71,7 +71,8 @@ set(fleet_monitor_sources
     monitor/spec_parser.cpp
     monitor/expr_eval.cpp
     monitor/instant_eval.cpp
-    monitor/engine.cpp)
+    monitor/engine.cpp
+    monitor/engine_bounds.cpp)
 fleet_firmware_capability(monitor NAME fleet_monitor_lib SOURCES ${fleet_monitor_sources} LINKS fleet_core)
 
 # guidance/: robustness -> advice and target check; pure functions, nothing else.

@@ -103,21 +103,21 @@ hal::CanStatus SecOcPort::receive(hal::CanFrame& out) {
 }
 
 hal::CanStatus SecOcPort::receive_until(hal::CanFrame& out, hal::TimeNs deadline_ns) {
-    hal::CanFrame in;
-    for (;;) {
-        const hal::CanStatus st = inner_.receive_until(in, deadline_ns);
-        if (st != hal::CanStatus::Ok) return st;
-        if (on_frame(in, out) == Handled::HandUp) return hal::CanStatus::Ok;
-    }
+    return wait_for_frame(out, nullptr, deadline_ns);
 }
 
 hal::CanStatus SecOcPort::receive_until_from(hal::CanFrame& out, hal::TimeNs now_ns, hal::TimeNs deadline_ns) {
+    return wait_for_frame(out, &now_ns, deadline_ns);
+}
+
+hal::CanStatus SecOcPort::wait_for_frame(hal::CanFrame& out, const hal::TimeNs* caller_now_ns, hal::TimeNs deadline_ns) {
     // The caller's reading serves the first wait; a frame this layer keeps (an authenticator,
     // a rejected one) means time has passed: later waits read the clock below.
     hal::CanFrame in;
-    for (bool first = true;; first = false) {
-        const hal::CanStatus st =
-            first ? inner_.receive_until_from(in, now_ns, deadline_ns) : inner_.receive_until(in, deadline_ns);
+    for (;;) {
+        const hal::CanStatus st = caller_now_ns != nullptr ? inner_.receive_until_from(in, *caller_now_ns, deadline_ns)
+                                                           : inner_.receive_until(in, deadline_ns);
+        caller_now_ns = nullptr;
         if (st != hal::CanStatus::Ok) return st;
         if (on_frame(in, out) == Handled::HandUp) return hal::CanStatus::Ok;
     }

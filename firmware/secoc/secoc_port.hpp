@@ -91,6 +91,8 @@ public:
     static hal::CanFrame authenticator(const core::SecOcKey& key, const hal::CanFrame& frame, std::uint32_t freshness);
 
 private:
+    /// receive_until(); caller_now_ns, when given, is the time for the first wait.
+    hal::CanStatus wait_for_frame(hal::CanFrame& out, const hal::TimeNs* caller_now_ns, hal::TimeNs deadline_ns);
     enum class Handled : std::uint8_t { HandUp, Held };
     Handled on_frame(const hal::CanFrame& in, hal::CanFrame& out);
     bool on_authenticator(const hal::CanFrame& auth, int protected_id, hal::CanFrame& out);

@@ -81,6 +81,24 @@ TEST(MonitorWindows, UntilWindowAggregatesLikeBruteForce) {
     }
 }
 
+namespace {
+
+// The index's members of the annulus d1 <= |x - c| <= d2 are exactly a brute-force scan's.
+void check_annulus_query(const SpatialIndex& index, const Snapshot& snap, TypeMask types, const SlotLayout& layout,
+                         float cx, float cy, float d1, float d2) {
+    SlotMask got(layout.size());
+    index.query(types, layout, cx, cy, d1, d2, got);
+    SlotMask want(layout.size());
+    for (SlotIndex s = 0; s < layout.size(); ++s) {
+        const Location& l = snap.at(layout.at(s));
+        if (in_annulus(l.x_m, l.y_m, cx, cy, d1 * d1, d2 * d2)) want.set(s);
+    }
+    LONGS_EQUAL(want.words, got.words);
+    for (std::uint16_t w = 0; w < want.words; ++w) LONGS_EQUAL(want.word[w], got.word[w]);
+}
+
+}  // namespace
+
 // The same population moved a little every round, one index kept: its trees are repaired in
 // place (splits crossed by a few points fixed at their level, many crossers re-selected), never
 // built afresh, and must answer every query as a fresh scan does. Grid moves make ties.
@@ -115,15 +133,7 @@ TEST(MonitorWindows, RepairedKdTreeEqualsBruteForce) {
             const float cy = std::uniform_real_distribution<float>(-60, 60)(rng);
             const float d1 = q % 3 == 0 ? 0.0f : std::uniform_real_distribution<float>(0, 10)(rng);
             const float d2 = d1 + std::uniform_real_distribution<float>(0, 30)(rng);
-            SlotMask got(layout.size());
-            index.query(types, layout, cx, cy, d1, d2, got);
-            SlotMask want(layout.size());
-            for (SlotIndex s = 0; s < layout.size(); ++s) {
-                const Location& l = snap.at(layout.at(s));
-                if (in_annulus(l.x_m, l.y_m, cx, cy, d1 * d1, d2 * d2)) want.set(s);
-            }
-            LONGS_EQUAL(want.words, got.words);
-            for (std::uint16_t w = 0; w < want.words; ++w) LONGS_EQUAL(want.word[w], got.word[w]);
+            check_annulus_query(index, snap, types, layout, cx, cy, d1, d2);
         }
     }
 }
@@ -154,15 +164,7 @@ TEST(MonitorWindows, KdTreeAnnulusEqualsBruteForce) {
             const float cy = grid ? static_cast<float>(rng() % 21) : std::uniform_real_distribution<float>(-20, 120)(rng);
             const float d1 = grid ? static_cast<float>(rng() % 4) : std::uniform_real_distribution<float>(0, 20)(rng);
             const float d2 = q % 5 == 0 ? INFINITY : d1 + (grid ? static_cast<float>(rng() % 8) : std::uniform_real_distribution<float>(0, 60)(rng));
-            SlotMask got(layout.size());
-            index.query(types, layout, cx, cy, d1, d2, got);
-            SlotMask want(layout.size());
-            for (SlotIndex s = 0; s < layout.size(); ++s) {
-                const Location& l = snap.at(layout.at(s));
-                if (in_annulus(l.x_m, l.y_m, cx, cy, d1 * d1, d2 * d2)) want.set(s);
-            }
-            LONGS_EQUAL(want.words, got.words);
-            for (std::uint16_t w = 0; w < want.words; ++w) LONGS_EQUAL(want.word[w], got.word[w]);
+            check_annulus_query(index, snap, types, layout, cx, cy, d1, d2);
         }
     }
 }
