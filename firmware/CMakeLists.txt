@@ -59,6 +59,7 @@ fleet_firmware_capability(planner
         planner/planner_params.cpp
         planner/composite_barrier.cpp
         planner/qp/dense_qp_instances.cpp
+        planner/qp/diagonal_qp3_instances.cpp
         planner/ugv_planner.cpp
     LINKS Eigen3::Eigen)
 

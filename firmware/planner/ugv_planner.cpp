@@ -34,7 +34,7 @@ UgvPlanner::UgvPlanner(const PlannerParams& params) : params_(params), params_ok
     problem_.H(0, 0) = 2.0f;
     problem_.H(1, 1) = 2.0f;
     problem_.H(2, 2) = 2.0f * params_.slack_penalty;
-    qp_.prepare(problem_.H);  // the factorisation, at configuration instead of the first step
+    qp_.prepare(problem_.H);  // H checked (and factored for the fallback) at configuration, not on the first step
 }
 
 void UgvPlanner::reset() {

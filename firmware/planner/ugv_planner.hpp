@@ -18,10 +18,11 @@
 #include "planner/composite_barrier.hpp"
 #include "planner/planner_params.hpp"
 #include "planner/qp/dense_qp.hpp"
+#include "planner/qp/diagonal_qp3.hpp"
 
 namespace fleet::planner {
 
-constexpr int kQpVars = 3;
+constexpr int kQpVars = 3;  ///< u_x, u_y and the slack delta (DiagonalQp3 is for N = 3)
 constexpr int kQpRows = 20;  ///< CBF 1 + velocity box 4 + rate box 4 + delta 1 + peers 8 (+2 spare)
 constexpr std::uint8_t kMaxObstacles = 16;
 constexpr std::uint8_t kMaxPeerRows = 8;
@@ -114,7 +115,8 @@ private:
     static constexpr int kBoxRows = 9;  ///< velocity box 4, rate box 4, delta >= 0
     PlannerParams params_;
     bool params_ok_;
-    qp::DenseQp<kQpVars, kQpRows> qp_;
+    /// H = diag(2, 2, 2 slack_penalty): the diagonal special case, DenseQp as its fallback.
+    qp::DiagonalQp3<kQpRows> qp_;
     qp::QpProblem<kQpVars, kQpRows> problem_;
     qp::QpSolution<kQpVars, kQpRows> solution_;
     ObstacleState obstacles_[kMaxObstacles];

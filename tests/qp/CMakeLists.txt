@@ -18,3 +18,11 @@ fleet_add_cpputest(test_qp LABEL qp
     SOURCES test_qp_random.cpp test_qp_degenerate.cpp test_qp_ugv.cpp
     LIBS fleet_qp_reference fleet_firmware)
 target_compile_options(test_qp PRIVATE -O1 -Wall -Wextra -Wshadow)
+
+# The same battery on DiagonalQp3 (tested_qp.hpp: the special case wherever N = 3), and the
+# special case against DenseQp on UGV-shaped instances, nearly dependent rows included.
+fleet_add_cpputest(test_qp_diagonal LABEL qp
+    SOURCES test_qp_random.cpp test_qp_degenerate.cpp test_qp_ugv.cpp test_qp_diagonal.cpp
+    LIBS fleet_qp_reference fleet_firmware)
+target_compile_definitions(test_qp_diagonal PRIVATE FLEET_QP_TEST_DIAGONAL)
+target_compile_options(test_qp_diagonal PRIVATE -O1 -Wall -Wextra -Wshadow)

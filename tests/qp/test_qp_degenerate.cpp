@@ -13,6 +13,7 @@
 #include "alloc_counter.hpp"
 #include "planner/qp/dense_qp.hpp"
 #include "qp_checks.hpp"
+#include "tested_qp.hpp"
 #include "qp_instances.hpp"
 #include "qp_reference.hpp"
 
@@ -58,7 +59,7 @@ std::string u_is(const QpSolution<N, M>& s, std::initializer_list<double> expect
 
 template <int N, int M>
 QpSolution<N, M> solve_cold(const QpProblem<N, M>& p) {
-    DenseQp<N, M> solver;
+    fleet::test::TestedQp<N, M> solver;
     QpSolution<N, M> s;
     solver.solve(p, s, false);
     return s;
@@ -69,7 +70,7 @@ template <int N, int M>
 std::string check_optimal_both(const QpProblem<N, M>& p, QpSolution<N, M>& out) {
     out = solve_cold(p);
     std::string why = check_optimal(p, out);
-    DenseQp<N, M> solver;
+    fleet::test::TestedQp<N, M> solver;
     QpProblem<N, M> other = p;
     for (int j = 0; j < N; ++j) other.f(j) = 5.0f * static_cast<float>(j + 1);
     QpSolution<N, M> tmp;
@@ -186,7 +187,7 @@ TEST(QpDegenerate, ZeroRowWithPositiveBIsInfeasible) {
         add_row(p, {0, 0}, b);
         add_row(p, {0, 1}, -1);
         for (bool warm : {false, true}) {
-            DenseQp<2, 4> solver;
+            fleet::test::TestedQp<2, 4> solver;
             QpSolution<2, 4> s;
             solver.solve(p, s, warm);
             const std::string why = check_contract(p, s);
@@ -207,7 +208,7 @@ TEST(QpDegenerate, UnconstrainedOptimumAlreadyFeasible) {
     add_row(p, {0, 1}, -1);
     add_row(p, {-1, -1}, -2);
     add_row(p, {1, -1}, -5);
-    DenseQp<2, 5> fresh;
+    fleet::test::TestedQp<2, 5> fresh;
     QpSolution<2, 5> s;
     fresh.solve(p, s);  // default: warm start, but nothing to warm from
     std::string why = check_optimal(p, s) + u_is(s, {0.2, 0.4}, 1e-6);
@@ -365,7 +366,7 @@ TEST(QpDegenerate, InfeasibleHardRowsAreReported) {
         p.rows = 0;
         for (const auto& r : c.rows) add_row(p, {r[0], r[1], r[2]}, r[3]);
         CHECK_TEXT(ref::solve_by_enumeration(to_reference(p)).status == ref::Status::Infeasible, c.name);
-        DenseQp<3, 8> solver;
+        fleet::test::TestedQp<3, 8> solver;
         for (int pass = 0; pass < 3; ++pass) {  // cold, then warm from its own (infeasible) result twice
             QpSolution<3, 8> s;
             solver.solve(p, s, pass > 0);
@@ -423,7 +424,7 @@ template <int N, int M>
 std::string expect_invalid(const QpProblem<N, M>& p, const char* what) {
     std::string why;
     for (bool warm : {false, true}) {
-        DenseQp<N, M> solver;
+        fleet::test::TestedQp<N, M> solver;
         QpSolution<N, M> s;
         // give the warm solver a warm set first
         QpProblem<N, M> ok;
@@ -558,7 +559,7 @@ QpProblem<4, 12> drifting_problem(int k) {
 
 template <int N, int M, typename Gen>
 void warm_matches_cold(Gen gen, int steps, const char* label) {
-    DenseQp<N, M> warm_solver;
+    fleet::test::TestedQp<N, M> warm_solver;
     QpSolution<N, M> warm, cold;
     long it_warm = 0, it_cold = 0;
     int failed = 0, mask_changes = 0;
@@ -567,7 +568,7 @@ void warm_matches_cold(Gen gen, int steps, const char* label) {
     for (int k = 0; k < steps; ++k) {
         const QpProblem<N, M> p = gen(k);
         warm_solver.solve(p, warm, true);
-        DenseQp<N, M> cold_solver;
+        fleet::test::TestedQp<N, M> cold_solver;
         cold_solver.solve(p, cold, false);
         it_warm += warm.iterations;
         it_cold += cold.iterations;
@@ -600,7 +601,7 @@ TEST(QpWarmStart, SmoothSequenceSameSolutionsFewerIterations) {
 TEST(QpWarmStart, RowsCountChangeAndUnrelatedProblems) {
     // the warm set of one problem offered to problems with other rows counts and to
     // unrelated random ones of the same size: always the cold answer
-    DenseQp<3, 20> solver;
+    fleet::test::TestedQp<3, 20> solver;
     QpSolution<3, 20> warm, cold;
     int failed = 0;
     std::string report;
@@ -611,7 +612,7 @@ TEST(QpWarmStart, RowsCountChangeAndUnrelatedProblems) {
             QpProblem<3, 20> p = inst.p;
             p.rows = rows;
             solver.solve(p, warm, true);
-            DenseQp<3, 20> fresh;
+            fleet::test::TestedQp<3, 20> fresh;
             fresh.solve(p, cold, false);
             std::string why = check_optimal(p, warm);
             const ref::Solution e = ref::solve_by_enumeration(to_reference(p));
@@ -638,8 +639,8 @@ TEST(QpAllocation, NoAllocationAcross1000Solves) {
         large.push_back(make_instance<4, 20>(12000u + k).p);
     }
     small[7].H(0, 0) = std::numeric_limits<float>::quiet_NaN();  // invalid input path too
-    DenseQp<3, 20> s3;
-    DenseQp<4, 20> s4;
+    fleet::test::TestedQp<3, 20> s3;
+    fleet::test::TestedQp<4, 20> s4;
     QpSolution<3, 20> o3;
     QpSolution<4, 20> o4;
     int statuses[4] = {0, 0, 0, 0};

@@ -26,6 +26,7 @@
 
 #include "planner/qp/dense_qp.hpp"
 #include "qp_checks.hpp"
+#include "tested_qp.hpp"
 #include "qp_instances.hpp"
 #include "qp_reference.hpp"
 
@@ -196,7 +197,7 @@ void run_property(std::uint32_t first_seed, int count) {
     int failed = 0;
     std::string report;
     Worst worst;
-    DenseQp<N, M> warm_solver;
+    fleet::test::TestedQp<N, M> warm_solver;
     QpSolution<N, M> cold_out, warm_out;
     for (int k = 0; k < count; ++k) {
         const std::uint32_t seed = first_seed + static_cast<std::uint32_t>(k);
@@ -214,7 +215,7 @@ void run_property(std::uint32_t first_seed, int count) {
                               ref_feasible ? "feasible" : "infeasible", kind_name(inst.kind));
             }
         }
-        DenseQp<N, M> cold_solver;
+        fleet::test::TestedQp<N, M> cold_solver;
         cold_solver.solve(inst.p, cold_out, false);
         warm_solver.solve(inst.p, warm_out, true);
         worst.iterations_cold += cold_out.iterations;

@@ -22,6 +22,7 @@
 
 #include "planner/qp/dense_qp.hpp"
 #include "qp_checks.hpp"
+#include "tested_qp.hpp"
 #include "qp_instances.hpp"
 #include "qp_reference.hpp"
 
@@ -171,14 +172,14 @@ struct Log {
 };
 
 UgvSolution solve_both(const UgvProblem& p, std::string& why) {
-    fleet::planner::qp::DenseQp<3, kUgvM> solver;
+    fleet::test::TestedQp<3, kUgvM> solver;
     UgvSolution s, w;
     solver.solve(p, s, false);
     why += check_optimal(p, s);
     // and warm from a different UGV problem
     UgvProblem q = p;
     q.f(0) = -q.f(0);
-    fleet::planner::qp::DenseQp<3, kUgvM> warm;
+    fleet::test::TestedQp<3, kUgvM> warm;
     warm.solve(q, w, true);
     warm.solve(p, w, true);
     const std::string ww = check_optimal(p, w);
@@ -373,7 +374,7 @@ TEST(QpUgv, WarmStartAlongASmoothTrajectory) {
     // 1000 control steps: u_nom turning, an obstacle's CBF row sweeping past, the rate box
     // following the previous command, four neighbours drifting; warm and cold agree and warm
     // needs no more iterations in total
-    fleet::planner::qp::DenseQp<3, kUgvM> warm_solver;
+    fleet::test::TestedQp<3, kUgvM> warm_solver;
     UgvSolution warm, cold;
     long it_warm = 0, it_cold = 0;
     int failed = 0, changes = 0;
@@ -400,7 +401,7 @@ TEST(QpUgv, WarmStartAlongASmoothTrajectory) {
         }
         const UgvProblem p = build(c);
         warm_solver.solve(p, warm, true);
-        fleet::planner::qp::DenseQp<3, kUgvM> cold_solver;
+        fleet::test::TestedQp<3, kUgvM> cold_solver;
         cold_solver.solve(p, cold, false);
         it_warm += warm.iterations;
         it_cold += cold.iterations;

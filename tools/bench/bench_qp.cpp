@@ -1,4 +1,6 @@
-// bench_qp: solve time of the UGV-shaped dense QP (firmware/planner/qp/dense_qp.hpp),
+// bench_qp: solve time of the UGV-shaped dense QP, the general solver (DenseQp, dense_qp.hpp)
+// and the diagonal special case the planner uses (DiagonalQp3, diagonal_qp3.hpp), in
+// firmware/planner/qp/,
 // N = 3 (u_x, u_y, delta), H = diag(2, 2, 200), f = (-2 u_nom, 0):
 //   M = 8:  3 obstacle CBF rows g_j'u_xy + delta >= -gamma h_j, velocity box (4 rows), delta >= 0
 //   M = 16: the same plus 8 hard inter-vehicle rows g_k'u_xy >= -gamma h_k
@@ -6,9 +8,12 @@
 // other) or "smooth" (a periodic trajectory of 4096 control steps: u_nom turning, obstacles
 // and neighbours drifting past), each solved cold (warm_start = false) or warm.
 // Every solve is timed on its own with std::chrono::steady_clock (manual time, so the
-// reported mean is the mean of those samples, clock overhead of a few tens of ns included);
-// counters: p50_ns, p99_ns, max_ns of the per-solve times, mean_iterations (active-set
-// changes per solve) and optimal (fraction of solves with status Optimal).
+// reported mean is the mean of those samples, clock overhead included); counters: p50_ns,
+// p99_ns, max_ns of the per-solve times, timer_ns (the median of back-to-back clock reads,
+// the overhead in each sample), solve_p50_ns = p50_ns - timer_ns, mean_iterations
+// (active-set changes per solve), optimal (fraction of solves with status Optimal) and, for
+// DiagonalQp3, general_path (fraction handed to DenseQp). The solvers are compared on
+// solve_p50_ns.
 //   bench_qp [--benchmark_format=json]
 #include <benchmark/benchmark.h>
 
@@ -20,6 +25,7 @@
 #include <vector>
 
 #include "planner/qp/dense_qp.hpp"
+#include "planner/qp/diagonal_qp3.hpp"
 #include "planner/ugv_planner.hpp"
 
 using namespace fleet::planner::qp;
@@ -135,17 +141,36 @@ double percentile(std::vector<double>& v, double q) {
     return v[k];
 }
 
-/// state.range(0): 0 independent, 1 smooth; state.range(1): 0 cold, 1 warm.
+/// The median of 20 000 back-to-back steady_clock reads, in ns: what each timed sample
+/// carries besides the solve.
+double timer_overhead_ns() {
+    std::vector<double> v(20000);
+    for (double& x : v) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto t1 = std::chrono::steady_clock::now();
+        x = std::chrono::duration<double, std::nano>(t1 - t0).count();
+    }
+    return percentile(v, 0.5);
+}
+
+/// Whether the last solve went to the general solver (DiagonalQp3 only).
 template <int M>
-void BM_UgvQp(benchmark::State& state) {
+bool took_general_path(const DenseQp<3, M>&) { return true; }
+template <int M>
+bool took_general_path(const DiagonalQp3<M>& s) { return s.last_path() == QpPath::General; }
+
+/// state.range(0): 0 independent, 1 smooth; state.range(1): 0 cold, 1 warm.
+template <class Solver, int M>
+void run_ugv_qp(benchmark::State& state) {
     const bool smooth = state.range(0) != 0;
     const bool warm = state.range(1) != 0;
     const std::vector<QpProblem<3, M>> problems = instances<M>(smooth);
-    DenseQp<3, M> solver;
+    Solver solver;
+    solver.prepare(problems[0].H);
     QpSolution<3, M> out;
     std::vector<double> samples;
     samples.reserve(static_cast<std::size_t>(state.max_iterations));
-    std::uint64_t iterations = 0, optimal = 0, solves = 0;
+    std::uint64_t iterations = 0, optimal = 0, general = 0, solves = 0;
     std::size_t i = 0;
     for (auto _ : state) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -157,18 +182,32 @@ void BM_UgvQp(benchmark::State& state) {
         samples.push_back(seconds * 1e9);
         iterations += out.iterations;
         optimal += out.status == QpStatus::Optimal ? 1u : 0u;
+        general += took_general_path(solver) ? 1u : 0u;
         ++solves;
         i = (i + 1) & (kInstances - 1);
     }
     const double n = static_cast<double>(solves == 0 ? 1 : solves);
     double max_ns = 0.0;
     for (double v : samples) max_ns = std::max(max_ns, v);
-    state.counters["p50_ns"] = percentile(samples, 0.50);
+    static const double timer_ns = timer_overhead_ns();
+    const double p50 = percentile(samples, 0.50);
+    state.counters["p50_ns"] = p50;
+    state.counters["timer_ns"] = timer_ns;
+    state.counters["solve_p50_ns"] = p50 - timer_ns;
     state.counters["p99_ns"] = percentile(samples, 0.99);
     state.counters["max_ns"] = max_ns;
     state.counters["mean_iterations"] = static_cast<double>(iterations) / n;
     state.counters["optimal"] = static_cast<double>(optimal) / n;
+    state.counters["general_path"] = static_cast<double>(general) / n;
 }
+
+/// The general solver, DenseQp<3, M>.
+template <int M>
+void BM_UgvQp(benchmark::State& state) { run_ugv_qp<DenseQp<3, M>, M>(state); }
+/// The diagonal-H special case, DiagonalQp3<M>, on the same instances (general_path: the
+/// fraction of solves it handed to DenseQp).
+template <int M>
+void BM_UgvQpDiagonal(benchmark::State& state) { run_ugv_qp<DiagonalQp3<M>, M>(state); }
 
 }  // namespace
 
@@ -177,6 +216,8 @@ void BM_UgvQp(benchmark::State& state) {
 // (c) the same with 8 inter-vehicle rows (M = 16)
 BENCHMARK(BM_UgvQp<8>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
 BENCHMARK(BM_UgvQp<16>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
+BENCHMARK(BM_UgvQpDiagonal<8>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
+BENCHMARK(BM_UgvQpDiagonal<16>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
 // One whole UGV planner step (barrier, rows, QP, fallback checks) along a drive from the
 // base past the default scenario's three obstacles, the trajectory integrated in the loop.
 void BM_UgvPlannerStep(benchmark::State& state) {

@@ -1,0 +1,79 @@
+#pragma once
+// DiagonalQp3<M>: the UGV's QP (paper eq. 21-22) when N = 3 and H is diagonal,
+//
+//     minimise   1/2 u'Hu + f'u        H = diag(h), h > 0
+//     subject to a_i'u >= b_i          rows i = 0 .. rows-1
+//
+// as a nearest-point problem: with v = H^{1/2} u it is the projection of v0 = -H^{-1/2} f
+// onto the polyhedron of the unit-normal rows n_i.v >= c_i. The Goldfarb-Idnani dual active
+// set (the general solver's method) then has a closed form for every active set of one, two
+// or three rows: a plane, the line of two planes (a cross product) or their vertex (Cramer's
+// rule). Everything else (H not diagonal, invalid input, infeasible rows, the iteration
+// bound) goes to DenseQp<3, M>, so the status and the fallback u are the general solver's.
+// README.md in this folder has the method, the tolerances and the measured figures.
+#include <cstddef>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "dense_qp.hpp"
+
+namespace fleet::planner::qp {
+
+/// Which solver produced the last result.
+enum class QpPath : std::uint8_t {
+    Diagonal = 0,  ///< the closed-form special case (always Optimal)
+    General = 1,   ///< DenseQp<3, M>: H not diagonal, or not Optimal
+};
+
+template <int M>
+class DiagonalQp3 {
+public:
+    /// The general solver's bound; the special case counts its adds and drops against it.
+    static constexpr int kMaxIterations = DenseQp<3, M>::kMaxIterations;
+
+    /// Same contract as DenseQp<3, M>::solve. Warm-starts from the previous Optimal solve's
+    /// active set when `warm_start` and p has the same rows count.
+    QpStatus solve(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start = true);
+
+    /// Forgets the warm-start set (of both paths).
+    void reset() {
+        warm_count_ = 0;
+        general_.reset();
+    }
+
+    /// Checks H ahead of the first solve (and factors it for the general path); false when H
+    /// is not positive definite.
+    bool prepare(const Eigen::Matrix<float, 3, 3>& H) {
+        set_h(H);
+        return general_.prepare(H);
+    }
+
+    QpPath last_path() const { return last_path_; }
+    /// Solves handed to the general solver since construction (monotonic).
+    std::uint32_t general_solves() const { return general_solves_; }
+
+private:
+    static constexpr std::size_t kMs = static_cast<std::size_t>(M > 0 ? M : 1);
+    struct Work;  // one solve's scaled rows and active set (diagonal_qp3_impl.hpp)
+
+    /// Takes H when it is bit-for-bit new: diagonal with finite positive entries, or not.
+    void set_h(const Eigen::Matrix<float, 3, 3>& H);
+    /// The special case; false when it does not apply or cannot certify an optimum.
+    bool solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start);
+
+    DenseQp<3, M> general_;
+    bool h_cached_ = false;
+    bool h_diagonal_ = false;
+    std::uint32_t h_cache_[9] = {};  ///< the bits of the H the flags below belong to
+    float inv_sqrt_h_[3] = {};  ///< 1 / sqrt(h_k): u = v / sqrt(h)
+    int warm_rows_[3] = {};     ///< active rows of the last Optimal special-case solve
+    int warm_count_ = 0;
+    int warm_p_rows_ = -1;      ///< its p.rows: a different count means a different problem
+    QpPath last_path_ = QpPath::General;
+    std::uint32_t general_solves_ = 0;
+};
+
+}  // namespace fleet::planner::qp
+
+#include "diagonal_qp3_impl.hpp"

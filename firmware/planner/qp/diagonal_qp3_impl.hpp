@@ -1,0 +1,425 @@
+#pragma once
+// DiagonalQp3<M>::solve: Goldfarb-Idnani in v = H^{1/2} u with unit-normal rows, where every
+// quantity of an active set of q <= 3 rows has a closed form. Included by diagonal_qp3.hpp
+// only; README.md in this folder has the method and tolerances.
+//
+// Rows: m_i = a_i / sqrt(h) (per component), n_i = m_i / |m_i|, c_i = b_i / |m_i|, slack
+// s_i = n_i.v - c_i (a distance). For the active normals n_j the dual vectors p_j (in their
+// span, n_i.p_j = delta_ij) are
+//     q = 1:  p_1 = n_1 / |n_1|^2
+//     q = 2:  d = n_1 x n_2,  p_1 = (n_2 x d) / |d|^2,  p_2 = (d x n_1) / |d|^2
+//     q = 3:  p_1 = (n_2 x n_3) / det,  p_2 = (n_3 x n_1) / det,  p_3 = (n_1 x n_2) / det.
+// A new row n moves the active multipliers by r_j = p_j.n per unit step, and v along its part
+// outside the active span: z = n (q = 0), (n_1 x n) x n_1 (q = 1), d (d.n) / |d|^2 (q = 2),
+// 0 (q = 3). |z|^2 comes from the cross products, not from 1 - cos^2, so it keeps its
+// relative accuracy on the nearly parallel rows a large slack weight makes.
+//
+// Speed: the row loops are branch-free and free of float reductions, which a compiler
+// vectorises (kRowLoop); the rest is a few dozen scalar operations per active-set change.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "diagonal_qp3.hpp"
+
+// The pick loop is unrolled for speed; not when optimising for size (-Os). (Inlining the
+// active-set steps measured slower: more code for the same work.)
+#if defined(__OPTIMIZE_SIZE__)
+#define FLEET_DIAG_QP_UNROLL
+#else
+#define FLEET_DIAG_QP_UNROLL _Pragma("GCC unroll 8")
+#endif
+
+namespace fleet::planner::qp {
+
+namespace diagonal_detail {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+/// Violation tolerance: kFeasTol (|v|_max + |c_i|), the general solver's rule in distances.
+constexpr float kFeasTol = detail::kFeasTol;
+/// A row is dependent on the active set when its part outside their span is below kDepTol
+/// of its (unit) length, as in the general solver.
+constexpr float kDepTol2 = detail::kDepTol2;
+
+/// Row loops run over all M rows where the target has vector instructions (a fixed trip
+/// count the compiler vectorises; the masks keep rows past p.rows out), over the p.rows rows
+/// in use on a scalar core, where a loop's cost is its trip count.
+#if defined(__SSE2__) || defined(__ARM_NEON) || defined(__AVX__)
+constexpr bool kRowLoop = true;
+#else
+constexpr bool kRowLoop = false;
+#endif
+
+/// x where mask is all ones, +0 where it is 0, on the bits: a select the compiler vectorises
+/// (a float ?: in a loop it keeps as a branch).
+inline float masked(float x, std::int32_t mask) {
+    std::int32_t b;
+    std::memcpy(&b, &x, sizeof b);
+    b &= mask;
+    std::memcpy(&x, &b, sizeof x);
+    return x;
+}
+
+inline float dot3(const float* a, const float* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline void cross3(const float* a, const float* b, float* c) {
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+}  // namespace diagonal_detail
+
+template <int M>
+struct DiagonalQp3<M>::Work {
+    float n0[kMs], n1[kMs], n2[kMs];  ///< unit normals n_i by component (0: zero or unused row)
+    float c[kMs];    ///< c_i (0 for an unused row)
+    float il[kMs];   ///< 1 / |m_i|: lambda_i = lam_i il_i
+    float tol[kMs];  ///< kFeasTol |c_i|; +inf while row i is active and for an unused row
+    float s[kMs];    ///< slacks at v
+    float v0[3];
+    float v[3];
+    float vmax = 0.0f;  ///< largest |v_k| so far (rounding of v is a few ulps of it)
+    // Active set, in order: normals, multipliers, rows, dual vectors.
+    float an[3][3];
+    float ac[3];
+    float lam[3] = {0.0f, 0.0f, 0.0f};
+    int act[3] = {0, 0, 0};
+    int q = 0;
+    int loop = 0;  ///< trip count of the row loops (kRowLoop)
+    float pd[3][3];
+    float d[3];           ///< q = 2: n_1 x n_2
+    float inv_dd = 0.0f;  ///< q = 2: 1 / |d|^2
+
+    void row(int i, float* m) const {
+        m[0] = n0[i];
+        m[1] = n1[i];
+        m[2] = n2[i];
+    }
+
+    /// s = N v - c for the rows (vmax follows v); returns the most violated row beyond its
+    /// tolerance (the first of equals), -1 when none is. (A branch-free pick, an integer max
+    /// over the violations' float bits, measured no faster: with most rows satisfied the
+    /// compare is well predicted.)
+    int slacks_and_pick() {
+        using namespace diagonal_detail;
+        for (int k = 0; k < 3; ++k) vmax = detail::max_f(vmax, std::fabs(v[k]));
+        const float v_0 = v[0], v_1 = v[1], v_2 = v[2], tol_v = kFeasTol * vmax;
+        for (int i = 0; i < loop; ++i) s[i] = n0[i] * v_0 + n1[i] * v_1 + n2[i] * v_2 - c[i];
+        int pick = -1;
+        float best = 0.0f;
+        FLEET_DIAG_QP_UNROLL for (int i = 0; i < loop; ++i) {
+            const float viol = s[i] + tol_v + tol[i];  // < 0: violated (never for NaN)
+            if (viol < best) best = viol, pick = i;
+        }
+        return pick;
+    }
+
+    /// Dual vectors of the active normals (and d, inv_dd when q = 2).
+    void rebuild() {
+        using namespace diagonal_detail;
+        float t[3];
+        if (q == 1) {
+            const float inv = 1.0f / dot3(an[0], an[0]);
+            for (int k = 0; k < 3; ++k) pd[0][k] = an[0][k] * inv;
+        } else if (q == 2) {
+            cross3(an[0], an[1], d);
+            inv_dd = 1.0f / dot3(d, d);
+            cross3(an[1], d, t);
+            for (int k = 0; k < 3; ++k) pd[0][k] = t[k] * inv_dd;
+            cross3(d, an[0], t);
+            for (int k = 0; k < 3; ++k) pd[1][k] = t[k] * inv_dd;
+        } else if (q == 3) {
+            float t1[3], t2[3];
+            cross3(an[1], an[2], t);
+            cross3(an[2], an[0], t1);
+            cross3(an[0], an[1], t2);
+            const float inv_det = 1.0f / dot3(an[0], t);
+            for (int k = 0; k < 3; ++k) {
+                pd[0][k] = t[k] * inv_det;
+                pd[1][k] = t1[k] * inv_det;
+                pd[2][k] = t2[k] * inv_det;
+            }
+        }
+    }
+
+    /// For a new unit row m: the primal direction z, its |z|^2 (= z.m) and the change r of the
+    /// active multipliers (r_j = 0 for j >= q).
+    void direction(const float* m, float* z, float& zz, float* r) const {
+        using namespace diagonal_detail;
+        r[0] = r[1] = r[2] = 0.0f;
+        for (int j = 0; j < q; ++j) r[j] = dot3(pd[j], m);
+        if (q == 0) {
+            for (int k = 0; k < 3; ++k) z[k] = m[k];
+            zz = dot3(m, m);
+        } else if (q == 1) {
+            float w[3];
+            cross3(an[0], m, w);
+            cross3(w, an[0], z);
+            zz = dot3(w, w);
+        } else if (q == 2) {
+            const float dm = dot3(d, m);
+            for (int k = 0; k < 3; ++k) z[k] = d[k] * (dm * inv_dd);
+            zz = dm * dm * inv_dd;
+        } else {
+            z[0] = z[1] = z[2] = 0.0f;
+            zz = 0.0f;
+        }
+    }
+
+    void add(int i, float lam_i) {
+        row(i, an[q]);
+        ac[q] = c[i];
+        lam[q] = lam_i;
+        act[q] = i;
+        tol[i] = diagonal_detail::kInf;
+        ++q;
+        rebuild();
+    }
+
+    void drop(int j) {
+        tol[act[j]] = diagonal_detail::kFeasTol * std::fabs(c[act[j]]);
+        for (int k = j; k + 1 < q; ++k) {
+            for (int e = 0; e < 3; ++e) an[k][e] = an[k + 1][e];
+            ac[k] = ac[k + 1];
+            lam[k] = lam[k + 1];
+            act[k] = act[k + 1];
+        }
+        --q;
+        lam[q] = 0.0f;
+        rebuild();
+    }
+
+    /// v = the optimum with the active rows as equalities; lam its multipliers (unclamped).
+    /// Returns the entry with the most negative multiplier, -1 when none is negative.
+    int equality_optimum() {
+        using namespace diagonal_detail;
+        float w[3] = {0.0f, 0.0f, 0.0f};
+        for (int j = 0; j < q; ++j) {
+            const float res = ac[j] - dot3(an[j], v0);
+            for (int k = 0; k < 3; ++k) w[k] += res * pd[j][k];
+        }
+        for (int k = 0; k < 3; ++k) v[k] = v0[k] + w[k];
+        int worst = -1;
+        float lam_min = 0.0f;
+        for (int j = 0; j < q; ++j) {
+            lam[j] = dot3(pd[j], w);
+            if (lam[j] < lam_min) lam_min = lam[j], worst = j;
+        }
+        return worst;
+    }
+
+    /// One refinement on the active set from the current v: v - v0 loses its part outside the
+    /// active span (stationarity), then v moves onto the active rows along the dual vectors,
+    /// and the multipliers are those of the refined v - v0. Rounding of the steps (a few ulps
+    /// of |v|_max) then no longer shows in a small v.
+    void refine() {
+        using namespace diagonal_detail;
+        float dv[3], e[3];
+        for (int k = 0; k < 3; ++k) e[k] = dv[k] = v[k] - v0[k];
+        for (int j = 0; j < q; ++j) {
+            const float l = dot3(pd[j], dv);
+            for (int k = 0; k < 3; ++k) e[k] -= l * an[j][k];
+        }
+        for (int k = 0; k < 3; ++k) v[k] -= e[k];
+        float dp[3] = {0.0f, 0.0f, 0.0f};
+        for (int j = 0; j < q; ++j) {
+            const float res = ac[j] - dot3(an[j], v);
+            for (int k = 0; k < 3; ++k) dp[k] += res * pd[j][k];
+        }
+        for (int k = 0; k < 3; ++k) {
+            v[k] += dp[k];
+            dv[k] = v[k] - v0[k];
+        }
+        for (int j = 0; j < q; ++j) lam[j] = detail::pos_part(dot3(pd[j], dv));
+    }
+};
+
+template <int M>
+void DiagonalQp3<M>::set_h(const Eigen::Matrix<float, 3, 3>& H) {
+    std::uint32_t bits[9];
+    std::memcpy(bits, H.data(), sizeof bits);
+    std::uint32_t changed = 0;  // bit-for-bit, without a call: every solve asks
+    for (int k = 0; k < 9; ++k) changed |= bits[k] ^ h_cache_[k];
+    if (h_cached_ && changed == 0) return;
+    std::memcpy(h_cache_, bits, sizeof h_cache_);
+    h_cached_ = true;
+    bool diagonal = true;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            if (r != c && H(r, c) != 0.0f) diagonal = false;
+    for (int k = 0; k < 3; ++k) {
+        const float h = H(k, k);
+        // finite, positive, and 1 / sqrt(h) neither zero nor infinite
+        const bool normal = h >= std::numeric_limits<float>::min() && h <= std::numeric_limits<float>::max();
+        if (!normal) diagonal = false;
+    }
+    h_diagonal_ = diagonal;
+    if (diagonal)
+        for (int k = 0; k < 3; ++k) inv_sqrt_h_[k] = 1.0f / std::sqrt(H(k, k));
+}
+
+template <int M>
+bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start) {
+    using namespace diagonal_detail;
+    const int rows = p.rows;
+    if (rows < 0 || rows > M) return false;
+    set_h(p.H);
+    if (!h_diagonal_) return false;
+
+    Work w;
+    w.loop = kRowLoop ? M : rows;
+    // Scaled unit rows. A zero row gets n = 0 and c = b / sqrt(FLT_MIN): a satisfied row when
+    // b <= 0, and when b > 0 a violated one that no active row can give way to, which sends
+    // the solve to the general solver (it reports the infeasibility). The FLT_MIN changes no
+    // 1 / |m_i| of a row longer than ~1e-15. NaN or inf in a used row, and an overflow of
+    // |m_i|^2 or c_i, also go there (x * 0 is 0 for finite x only). Rows past p.rows (read
+    // only when the loop runs over all M) get n = 0, c = 0 and tol = +inf: never violated.
+    // Branch-free and without float reductions, so that a compiler vectorises it.
+    const float* a0 = p.A.data();
+    const float* a1 = a0 + M;
+    const float* a2 = a1 + M;
+    const float* bp = p.b.data();
+    const float is0 = inv_sqrt_h_[0], is1 = inv_sqrt_h_[1], is2 = inv_sqrt_h_[2];
+    std::int32_t bad = 0;
+    for (int i = 0; i < w.loop; ++i) {
+        const std::int32_t keep = -static_cast<std::int32_t>(i < rows);  // all ones: a used row
+        const float m0 = a0[i] * is0, m1 = a1[i] * is1, m2 = a2[i] * is2;
+        const float len2 = m0 * m0 + m1 * m1 + m2 * m2 + std::numeric_limits<float>::min();
+        const float il = 1.0f / std::sqrt(len2);
+        const float ci = bp[i] * il;
+        bad |= keep & static_cast<std::int32_t>((len2 + ci) * 0.0f != 0.0f);
+        w.il[i] = il;
+        w.n0[i] = masked(m0 * il, keep);
+        w.n1[i] = masked(m1 * il, keep);
+        w.n2[i] = masked(m2 * il, keep);
+        w.c[i] = masked(ci, keep);
+        w.tol[i] = masked(kFeasTol * std::fabs(ci), keep) + masked(kInf, ~keep);
+    }
+    if (bad != 0) return false;
+    float probe = 0.0f;
+    for (int k = 0; k < 3; ++k) {
+        w.v0[k] = -p.f(k) * inv_sqrt_h_[k];
+        probe += w.v0[k] - w.v0[k];
+        w.v[k] = w.v0[k];
+        w.vmax = detail::max_f(w.vmax, std::fabs(w.v0[k]));
+    }
+    if (!(probe == 0.0f)) return false;
+
+    int it = 0;
+    // Warm start: the previous active set as equalities (rows now dependent left out), the
+    // most negative multiplier dropped until all are >= 0: a dual-feasible start.
+    if (warm_start && warm_p_rows_ == rows) {
+        for (int j = 0; j < warm_count_; ++j) {
+            const int i = warm_rows_[j];
+            float m[3], z[3], r[3], zz;
+            w.row(i, m);
+            w.direction(m, z, zz, r);
+            if (zz > kDepTol2) w.add(i, 0.0f);
+        }
+        while (w.q > 0) {
+            const int worst = w.equality_optimum();
+            if (worst < 0) break;
+            w.drop(worst);
+            ++it;
+        }
+        if (w.q == 0)
+            for (int k = 0; k < 3; ++k) w.v[k] = w.v0[k];
+    }
+
+    // Goldfarb-Idnani: (v, lam >= 0) is always the optimum with the active rows as
+    // equalities; add the most violated row, dropping rows whose multiplier would turn
+    // negative on the way. When the iterates were much larger than the result (the rows
+    // undid most of v0), the result is refined on its active set and the rows are checked
+    // again with the tolerance back at |v|; the loop goes on if one now fails (the general
+    // solver's rule).
+    for (int refines = 0;;) {
+        const int it_round = it;
+        for (int pick; (pick = w.slacks_and_pick()) >= 0;) {
+            float m[3];
+            w.row(pick, m);
+            float s_pick = w.s[pick];
+            float lam_p = 0.0f;
+            for (;;) {
+                if (it >= kMaxIterations) return false;
+                float z[3], r[3], zz;
+                w.direction(m, z, zz, r);
+                const bool dependent = !(zz > kDepTol2);
+                // Partial step: the largest dual step keeping the active multipliers >= 0
+                // (compared without dividing). For a dependent row, rounding-level r_j must not
+                // count.
+                int l = -1;
+                float lam_l = 0.0f, r_l = 1.0f;
+                const float r_min = dependent ? detail::kDepTol : 0.0f;
+                for (int j = 0; j < w.q; ++j) {
+                    if (r[j] > r_min && (l < 0 || w.lam[j] * r_l < lam_l * r[j]))
+                        l = j, lam_l = w.lam[j], r_l = r[j];
+                }
+                if (dependent && l < 0) return false;  // the rows contradict each other: infeasible
+                // Full step -s / |z|^2 puts v on the row; taken unless the partial one is
+                // shorter.
+                const bool full = !dependent && (l < 0 || !(lam_l * zz < -s_pick * r_l));
+                const float t = full ? -s_pick / zz : lam_l / r_l;
+                if (!dependent)
+                    for (int k = 0; k < 3; ++k) w.v[k] += t * z[k];
+                for (int j = 0; j < w.q; ++j) w.lam[j] = detail::pos_part(w.lam[j] - t * r[j]);
+                lam_p += t;
+                ++it;
+                if (full) {
+                    w.add(pick, lam_p);
+                    break;
+                }
+                w.drop(l);
+                s_pick = dot3(m, w.v) - w.c[pick];
+            }
+        }
+        if (refines > 0 && it == it_round) break;  // the refined point holds
+        float v_abs = 0.0f;
+        for (int k = 0; k < 3; ++k) v_abs = detail::max_f(v_abs, std::fabs(w.v[k]));
+        const bool drifted = w.q > 0 && w.vmax > detail::kRefineRatio * v_abs;
+        if (refines == detail::kMaxRefines || !drifted) break;
+        w.refine();
+        ++refines;
+        w.vmax = 0.0f;  // slacks_and_pick takes it from the refined v
+    }
+
+    // Report; a non-finite result (float overflow on extreme finite data) goes to the
+    // general solver, which says so.
+    float u[3], lam_out[3];
+    float out_probe = 0.0f;
+    for (int k = 0; k < 3; ++k) {
+        u[k] = w.v[k] * inv_sqrt_h_[k];
+        lam_out[k] = k < w.q ? w.lam[k] * w.il[w.act[k]] : 0.0f;
+        out_probe += (u[k] - u[k]) + (lam_out[k] - lam_out[k]);
+    }
+    if (!(out_probe == 0.0f)) return false;
+    std::uint32_t mask = 0;
+    out.lambda.setZero();
+    for (int j = 0; j < w.q; ++j) {
+        out.lambda(w.act[j]) = lam_out[j];
+        mask |= 1u << static_cast<unsigned>(w.act[j]);
+        warm_rows_[j] = w.act[j];
+    }
+    for (int k = 0; k < 3; ++k) out.u(k) = u[k];
+    out.active_mask = mask;
+    out.active_count = static_cast<std::uint8_t>(w.q);
+    out.iterations = static_cast<std::uint8_t>(it);
+    out.status = QpStatus::Optimal;
+    warm_count_ = w.q;
+    warm_p_rows_ = rows;
+    return true;
+}
+
+template <int M>
+QpStatus DiagonalQp3<M>::solve(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start) {
+    if (solve_diagonal(p, out, warm_start)) {
+        last_path_ = QpPath::Diagonal;
+        return QpStatus::Optimal;
+    }
+    last_path_ = QpPath::General;
+    ++general_solves_;
+    warm_count_ = 0;
+    return general_.solve(p, out, warm_start);
+}
+
+}  // namespace fleet::planner::qp
+
+#undef FLEET_DIAG_QP_UNROLL

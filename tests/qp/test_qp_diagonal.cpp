@@ -1,0 +1,199 @@
+// DiagonalQp3 against the general solver DenseQp<3, M> (the rest of the battery runs on it
+// through test_qp_diagonal, see tested_qp.hpp): on UGV-shaped instances (paper eq. 21-22),
+// including nearly dependent rows, both give the optimum to a stated float tolerance and
+// the special case handles them itself; where it does not apply (H not diagonal) or cannot
+// certify (infeasible, invalid input) the result is the general solver's, status and u.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "planner/qp/dense_qp.hpp"
+#include "planner/qp/diagonal_qp3.hpp"
+#include "qp_checks.hpp"
+#include "qp_instances.hpp"
+#include "qp_reference.hpp"
+
+// CppUTest last: its new/malloc macros must not reach the standard headers.
+#include "CppUTest/TestHarness.h"
+
+namespace {
+
+namespace ref = fleet::test::qp_reference;
+using namespace fleet::test::qp_instances;
+using namespace fleet::test::qp_checks;
+using fleet::planner::qp::DiagonalQp3;
+using fleet::planner::qp::QpPath;
+
+constexpr int kRows = 16;
+using Problem = QpProblem<3, kRows>;
+using Solution = QpSolution<3, kRows>;
+
+/// The two solvers may differ by their rounding: each is within u_tolerance of the double
+/// enumeration (qp_checks.hpp), so of each other within twice that.
+double agreement_tolerance(const ref::Problem& rp, const ref::Solution& e) {
+    return 2.0 * u_tolerance(cond_of(rp), e.basis_cond);
+}
+
+/// A UGV-shaped instance: H = diag(2, 2, 2 kappa), 3 obstacle CBF rows g_j'u_xy + delta >=
+/// -gamma h_j, the velocity box, delta >= 0, and `vehicles` hard rows g_k'u_xy >= -gamma h_k.
+/// `near` makes rows nearly dependent: the CBF rows' and the vehicle rows' g are copies of
+/// the first CBF row's g turned by at most 1e-3 rad (scaled by 0.5 .. 2), which a large kappa
+/// makes nearly parallel in the scaled space too.
+Problem ugv_instance(std::mt19937& rng, int vehicles, bool near) {
+    Problem p;
+    const float kappa = near ? 100.0f : static_cast<float>(std::pow(10.0, uniform(rng, 0.0, 3.0)));
+    p.H.setZero();
+    p.H(0, 0) = 2.0f;
+    p.H(1, 1) = 2.0f;
+    p.H(2, 2) = 2.0f * kappa;
+    p.f << static_cast<float>(uniform(rng, -6.0, 6.0)), static_cast<float>(uniform(rng, -6.0, 6.0)), 0.0f;
+    p.A.setZero();
+    p.b.setZero();
+    const double base = uniform(rng, 0.0, 6.283185307179586);
+    auto dir = [&](int r, double ang) {
+        const double len = uniform(rng, 0.5, 2.0);
+        p.A(r, 0) = static_cast<float>(len * std::cos(ang));
+        p.A(r, 1) = static_cast<float>(len * std::sin(ang));
+    };
+    int r = 0;
+    for (int j = 0; j < 3; ++j, ++r) {
+        dir(r, near ? base + uniform(rng, -1e-3, 1e-3) : uniform(rng, 0.0, 6.283185307179586));
+        p.A(r, 2) = 1.0f;
+        p.b(r) = static_cast<float>(-uniform(rng, -0.5, 2.0));
+    }
+    const float umax = static_cast<float>(uniform(rng, 0.5, 2.0));
+    const float box[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (int k = 0; k < 4; ++k, ++r) {
+        p.A(r, 0) = box[k][0];
+        p.A(r, 1) = box[k][1];
+        p.b(r) = -umax;
+    }
+    p.A(r, 2) = 1.0f;
+    p.b(r++) = 0.0f;
+    for (int k = 0; k < vehicles; ++k, ++r) {
+        dir(r, near ? base + uniform(rng, -1e-3, 1e-3) : uniform(rng, 0.0, 6.283185307179586));
+        p.b(r) = static_cast<float>(-uniform(rng, 0.0, 2.0));
+    }
+    p.rows = r;
+    return p;
+}
+
+struct Tally {
+    int checked = 0, failed = 0, diagonal_path = 0;
+    double worst = 0.0;
+    std::string report;
+};
+
+/// Both solvers on p: the special case Optimal and passing check_optimal, within
+/// agreement_tolerance of DenseQp (cold and warm from the previous instance).
+void compare(const Problem& p, DiagonalQp3<kRows>& warm_solver, std::uint32_t seed, Tally& t) {
+    fleet::planner::qp::DenseQp<3, kRows> general;
+    DiagonalQp3<kRows> cold_solver;
+    Solution g, d, w;
+    general.solve(p, g, false);
+    cold_solver.solve(p, d, false);
+    warm_solver.solve(p, w, true);
+    ++t.checked;
+    t.diagonal_path += cold_solver.last_path() == QpPath::Diagonal ? 1 : 0;
+    std::string why = check_optimal(p, d);
+    const std::string why_warm = check_optimal(p, w);
+    if (!why_warm.empty()) why += "\n  (warm)" + why_warm;
+    const ref::Problem rp = to_reference(p);
+    const ref::Solution e = ref::solve_by_enumeration(rp);
+    const double tol = agreement_tolerance(rp, e);
+    for (const Solution* s : {&d, &w}) {
+        const double dist = scaled_distance(*s, u_of(g));
+        t.worst = std::max(t.worst, dist);
+        if (!(dist <= tol)) why += format("\n  differs from DenseQp by %.3g scaled (> %.3g); DenseQp ", dist, tol) + describe_solution(g);
+    }
+    if (!why.empty()) {
+        if (t.failed < 5) t.report += format("\n[seed %u]", seed) + why;
+        ++t.failed;
+    }
+}
+
+void run_ugv(std::uint32_t first_seed, int count, int vehicles, bool near, const char* what) {
+    Tally t;
+    DiagonalQp3<kRows> warm_solver;
+    for (int k = 0; k < count; ++k) {
+        const std::uint32_t seed = first_seed + static_cast<std::uint32_t>(k);
+        std::mt19937 rng(seed);
+        const Problem p = ugv_instance(rng, vehicles, near);
+        compare(p, warm_solver, seed, t);
+    }
+    const std::string label = format("%s: %d of %d failed, %d solved by the special case, worst distance to DenseQp %.3g",
+                                     what, t.failed, t.checked, t.diagonal_path, t.worst);
+    CHECK_TEXT(t.failed == 0, (label + t.report).c_str());
+    // Feasible UGV instances are the special case's own: at most 1 % may go to the fallback.
+    CHECK_TEXT(t.diagonal_path * 100 >= t.checked * 99, label.c_str());
+}
+
+}  // namespace
+
+TEST_GROUP(QpDiagonal){};
+
+TEST(QpDiagonal, EqualsTheGeneralSolverOnUgvInstancesM8) { run_ugv(31000000u, 3000, 0, false, "UGV M = 8"); }
+
+TEST(QpDiagonal, EqualsTheGeneralSolverWithVehicleRows) { run_ugv(32000000u, 3000, 8, false, "UGV M = 16"); }
+
+TEST(QpDiagonal, EqualsTheGeneralSolverOnNearlyDependentRows) {
+    run_ugv(33000000u, 2000, 0, true, "nearly dependent CBF rows");
+    run_ugv(34000000u, 2000, 8, true, "nearly dependent CBF and vehicle rows");
+}
+
+TEST(QpDiagonal, NonDiagonalHGoesToTheGeneralSolver) {
+    std::mt19937 rng(35000000u);
+    Problem p = ugv_instance(rng, 8, false);
+    p.H(0, 1) = p.H(1, 0) = 0.5f;
+    DiagonalQp3<kRows> s;
+    fleet::planner::qp::DenseQp<3, kRows> general;
+    Solution d, g;
+    s.solve(p, d, false);
+    general.solve(p, g, false);
+    CHECK(s.last_path() == QpPath::General);
+    CHECK(d.status == g.status);
+    for (int k = 0; k < 3; ++k) CHECK(d.u(k) == g.u(k));
+    // and back to the special case when H is diagonal again
+    p.H(0, 1) = p.H(1, 0) = 0.0f;
+    s.solve(p, d, false);
+    CHECK(s.last_path() == QpPath::Diagonal);
+    CHECK_TEXT(check_optimal(p, d).empty(), check_optimal(p, d).c_str());
+}
+
+TEST(QpDiagonal, InfeasibleAndInvalidInputKeepTheGeneralStatus) {
+    std::mt19937 rng(36000000u);
+    const Problem base = ugv_instance(rng, 0, false);
+    DiagonalQp3<kRows> s;
+    Solution d;
+    // contradicting hard rows: u_x + u_y >= 1 and -u_x - u_y >= 0
+    Problem p = base;
+    p.A.row(p.rows) << 1.0f, 1.0f, 0.0f;
+    p.b(p.rows++) = 1.0f;
+    p.A.row(p.rows) << -1.0f, -1.0f, 0.0f;
+    p.b(p.rows++) = 0.0f;
+    CHECK(s.solve(p, d) == QpStatus::Infeasible);
+    CHECK(u_finite(d));
+    // an empty box: u_x >= 3 with u_x <= umax
+    p = base;
+    p.A.row(p.rows) << 1.0f, 0.0f, 0.0f;
+    p.b(p.rows++) = 3.0f;
+    CHECK(s.solve(p, d) == QpStatus::Infeasible);
+    CHECK(u_finite(d));
+    // NaN in a used row, in f; H not positive definite
+    p = base;
+    p.A(0, 1) = std::nanf("");
+    CHECK(s.solve(p, d) == QpStatus::InvalidInput);
+    CHECK(u_finite(d));
+    p = base;
+    p.f(0) = INFINITY;
+    CHECK(s.solve(p, d) == QpStatus::InvalidInput);
+    p = base;
+    p.H(2, 2) = 0.0f;
+    CHECK(s.solve(p, d) == QpStatus::InvalidInput);
+    CHECK(s.last_path() == QpPath::General);
+    // and the next good problem is the special case's again
+    CHECK(s.solve(base, d) == QpStatus::Optimal);
+    CHECK(s.last_path() == QpPath::Diagonal);
+}
