@@ -65,7 +65,7 @@ private:
     DenseQp<3, M> general_;
     bool h_cached_ = false;
     bool h_diagonal_ = false;
-    std::uint32_t h_cache_[9] = {};  ///< the bits of the H the flags below belong to
+    float h_cache_[9] = {};  ///< the H (bit for bit) the flags below belong to
     float inv_sqrt_h_[3] = {};  ///< 1 / sqrt(h_k): u = v / sqrt(h)
     int warm_rows_[3] = {};     ///< active rows of the last Optimal special-case solve
     int warm_count_ = 0;

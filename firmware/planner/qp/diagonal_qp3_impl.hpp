@@ -235,12 +235,8 @@ struct DiagonalQp3<M>::Work {
 
 template <int M>
 void DiagonalQp3<M>::set_h(const Eigen::Matrix<float, 3, 3>& H) {
-    std::uint32_t bits[9];
-    std::memcpy(bits, H.data(), sizeof bits);
-    std::uint32_t changed = 0;  // bit-for-bit, without a call: every solve asks
-    for (int k = 0; k < 9; ++k) changed |= bits[k] ^ h_cache_[k];
-    if (h_cached_ && changed == 0) return;
-    std::memcpy(h_cache_, bits, sizeof h_cache_);
+    if (h_cached_ && std::memcmp(h_cache_, H.data(), sizeof h_cache_) == 0) return;
+    std::memcpy(h_cache_, H.data(), sizeof h_cache_);
     h_cached_ = true;
     bool diagonal = true;
     for (int r = 0; r < 3; ++r)
