@@ -197,3 +197,36 @@ TEST(QpDiagonal, InfeasibleAndInvalidInputKeepTheGeneralStatus) {
     CHECK(s.solve(base, d) == QpStatus::Optimal);
     CHECK(s.last_path() == QpPath::Diagonal);
 }
+
+TEST(QpDiagonal, RowsWrittenAtAnyScaleGiveTheSameOptimum) {
+    // A row and any positive multiple of it are the same constraint. Rows scaled by 3e-20 and
+    // 1e-19 (|a_i / sqrt(h)|^2 near FLT_MIN, so the "unit" normal is visibly shorter than 1)
+    // and by up to 1e17 must give the optimum of the rows as written, from the special case
+    // or its fallback.
+    std::mt19937 rng(37000000u);
+    int failed = 0;
+    std::string report;
+    for (int k = 0; k < 400; ++k) {
+        const Problem base = ugv_instance(rng, 8, false);
+        for (const float scale : {3e-20f, 1e-19f, 1e-12f, 1e12f, 1e17f}) {
+            Problem p = base;
+            const int row = k % p.rows;
+            p.A.row(row) *= scale;
+            p.b(row) *= scale;
+            DiagonalQp3<kRows> s;
+            Solution d, g;
+            s.solve(p, d, false);
+            fleet::planner::qp::DenseQp<3, kRows> general;
+            general.solve(base, g, false);
+            const ref::Problem rp = to_reference(base);
+            const ref::Solution e = ref::solve_by_enumeration(rp);
+            const double dist = scaled_distance(d, u_of(g));
+            if (d.status != g.status || !(dist <= agreement_tolerance(rp, e))) {
+                if (++failed <= 5)
+                    report += format("\n[instance %d, row %d x %g] status %s, distance to the unscaled optimum %.3g", k,
+                                     row, static_cast<double>(scale), fleet::planner::qp::qp_status_name(d.status), dist);
+            }
+        }
+    }
+    CHECK_TEXT(failed == 0, (format("%d of 2000 scaled problems differ", failed) + report).c_str());
+}

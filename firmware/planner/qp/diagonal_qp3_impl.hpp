@@ -10,9 +10,10 @@
 //     q = 2:  d = n_1 x n_2,  p_1 = (n_2 x d) / |d|^2,  p_2 = (d x n_1) / |d|^2
 //     q = 3:  p_1 = (n_2 x n_3) / det,  p_2 = (n_3 x n_1) / det,  p_3 = (n_1 x n_2) / det.
 // A new row n moves the active multipliers by r_j = p_j.n per unit step, and v along its part
-// outside the active span: z = n (q = 0), (n_1 x n) x n_1 (q = 1), d (d.n) / |d|^2 (q = 2),
-// 0 (q = 3). |z|^2 comes from the cross products, not from 1 - cos^2, so it keeps its
-// relative accuracy on the nearly parallel rows a large slack weight makes.
+// outside the active span: z = n (q = 0), (n_1 x n) x n_1 / |n_1|^2 (q = 1),
+// d (d.n) / |d|^2 (q = 2), 0 (q = 3). |z|^2 comes from the cross products, not from
+// 1 - cos^2, so it keeps its relative accuracy on the nearly parallel rows a large slack
+// weight makes.
 //
 // Speed: the row loops are branch-free and free of float reductions, which a compiler
 // vectorises (kRowLoop); the rest is a few dozen scalar operations per active-set change.
@@ -88,6 +89,7 @@ struct DiagonalQp3<M>::Work {
     float pd[3][3];
     float d[3];           ///< q = 2: n_1 x n_2
     float inv_dd = 0.0f;  ///< q = 2: 1 / |d|^2
+    float inv_nn = 1.0f;  ///< q = 1: 1 / |n_1|^2
 
     void row(int i, float* m) const {
         m[0] = n0[i];
@@ -118,8 +120,8 @@ struct DiagonalQp3<M>::Work {
         using namespace diagonal_detail;
         float t[3];
         if (q == 1) {
-            const float inv = 1.0f / dot3(an[0], an[0]);
-            for (int k = 0; k < 3; ++k) pd[0][k] = an[0][k] * inv;
+            inv_nn = 1.0f / dot3(an[0], an[0]);
+            for (int k = 0; k < 3; ++k) pd[0][k] = an[0][k] * inv_nn;
         } else if (q == 2) {
             cross3(an[0], an[1], d);
             inv_dd = 1.0f / dot3(d, d);
@@ -154,7 +156,8 @@ struct DiagonalQp3<M>::Work {
             float w[3];
             cross3(an[0], m, w);
             cross3(w, an[0], z);
-            zz = dot3(w, w);
+            for (int k = 0; k < 3; ++k) z[k] *= inv_nn;  // |n_1| is 1 up to rounding (or FLT_MIN)
+            zz = dot3(w, w) * inv_nn;
         } else if (q == 2) {
             const float dm = dot3(d, m);
             for (int k = 0; k < 3; ++k) z[k] = d[k] * (dm * inv_dd);
