@@ -39,8 +39,9 @@ public:
     /// the own timer expired first (real time: a late release, counted).
     hal::CanStatus receive(hal::CanPort& port, hal::CanFrame& f) {
         // A frame already taken from the bus (a batched port drains the tick at once) is
-        // served without a clock read: under User-Mode Linux every clock read is a syscall.
-        const hal::CanStatus ready = port.receive(f);
+        // served without a clock read or any other system call (under User-Mode Linux each
+        // costs tens of microseconds); when the batch is used up, the wait below reads the bus.
+        const hal::CanStatus ready = port.receive_buffered(f);
         if (ready != hal::CanStatus::Empty) return ready;
         // Right after a step, its end time is now (only the step's frames went out since).
         const hal::TimeNs now = step_end_is_now_ ? step_end_ns_ : clock_.now_ns();

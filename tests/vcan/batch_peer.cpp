@@ -6,8 +6,8 @@
 //   batch_peer follower IFACE TICKS READY_FILE wakes on SYNC only, drains with recvmmsg()
 // The follower (accepting every frame, like the monitor and the simulator) fails unless every
 // tick's frames come in send order before its SYNC, the RTR ones are counted invalid and
-// never returned, it slept at most twice per tick and read its data socket once per tick and
-// once per wait (counted, not timed), read the clock once per wait except for the first wait of
+// never returned, it slept at most twice per tick and read its data socket once per tick
+// (counted, not timed), read the clock once per wait except for the first wait of
 // a tick, which starts from the reading the caller passed (receive_until_from), and the error frames give
 // bus-off (its send refused and counted) and then a recovery (its send goes out again).
 // The master fails unless its ticks went out in one send call each.
@@ -135,9 +135,10 @@ int run_follower(const char* iface, long ticks, const char* ready) {
         const hal::TimeNs now = clock.now_ns();
         const hal::TimeNs deadline = now + kTimeoutNs;
         for (bool first = true;; first = false) {
-            // As fleet::sim::NodeLoop does: what is already taken first, then the wait (from the
-            // caller's reading of the clock for the tick's first one).
-            hal::CanStatus st = port.receive(f);
+            // As fleet::sim::NodeLoop does: what is already taken first (the batch, without a
+            // system call), then the wait (from the caller's reading of the clock for the tick's
+            // first one).
+            hal::CanStatus st = port.receive_buffered(f);
             if (st == hal::CanStatus::Empty) {
                 const std::uint32_t waits_before = port.io_stats().waits;
                 st = first ? port.receive_until_from(f, now, deadline) : port.receive_until(f, deadline);
@@ -185,11 +186,12 @@ int run_follower(const char* iface, long ticks, const char* ready) {
     if (c.rx_overruns != 0) return fail("kernel drops", ticks);
     // One sleep per tick; a second one when the SYNC reached the wake socket first.
     if (io.waits > static_cast<std::uint32_t>(2 * (ticks + 2))) return fail("more than two waits per tick", ticks);
-    // One read takes a tick's frames (they fit one batch) and one finds the socket empty before
-    // each wait (receive(); receive_until then waits at once): reads <= ticks + waits, plus a
-    // few for the error frames. Reading again before each wait would add one per wait.
-    if (io.rx_syscalls > static_cast<std::uint32_t>(ticks + 2) + io.waits + static_cast<std::uint32_t>(ticks / 20)) {
-        return fail("more data-socket reads than one per tick and one per wait", ticks);
+    // One read takes a tick's frames (they fit one batch, so it comes back short: the socket
+    // had no more). Then receive_buffered() says Empty without a read and receive_until()
+    // waits at once: reads <= ticks, plus a few for the error frames. A read that finds the
+    // socket empty before each wait would double that.
+    if (io.rx_syscalls > static_cast<std::uint32_t>(ticks + 2) + static_cast<std::uint32_t>(ticks / 20)) {
+        return fail("more data-socket reads than one per tick", ticks);
     }
     // The port reads its clock before each wait, except before a first one of a tick.
     std::printf("batch_peer follower: %u clock reads by the port for %u waits, %u of them from the caller's reading\n",

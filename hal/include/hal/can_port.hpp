@@ -38,6 +38,12 @@ public:
     virtual CanStatus send(const CanFrame& frame) = 0;
     /// Take the next received frame if one is pending. Never blocks.
     virtual CanStatus receive(CanFrame& out) = 0;
+    /// receive() from what the port already holds, where it can tell without asking the
+    /// driver: a port that reads the bus in batches serves its batch and says Empty when it
+    /// is used up, without the system call that would find the socket empty; the wait that
+    /// follows (receive_until) reads the bus. Frames are never skipped or reordered by it.
+    /// Default: receive().
+    virtual CanStatus receive_buffered(CanFrame& out) { return receive(out); }
     /// Take the next frame, waiting at most until deadline_ns on this port's clock.
     virtual CanStatus receive_until(CanFrame& out, TimeNs deadline_ns) = 0;
     /// receive_until() for a caller that has just read this port's clock (now_ns): a port may

@@ -329,11 +329,13 @@ bool SocketCanPort::refill(CanStatus& status) {
         if (n > 0) {
             rx_count_ = static_cast<std::size_t>(n);
             rx_found_empty_ = false;
+            rx_took_all_ = rx_count_ < kRxBatch;  // a short batch: the socket had no more
             return true;
         }
         const int err = n < 0 ? errno : EAGAIN;
         if (err == EINTR) continue;
         rx_found_empty_ = err == EAGAIN || err == EWOULDBLOCK;
+        rx_took_all_ = false;
         status = rx_found_empty_ ? CanStatus::Empty : io_error("recvmmsg", err);
         return false;
     }
@@ -343,10 +345,20 @@ CanStatus SocketCanPort::receive(CanFrame& out) {
     if (fd_ < 0) return not_open("receive");
     if (tx_count_ > 0) flush();  // what the step queued goes out before the next wait
     for (;;) {
-        if (rx_next_ == rx_count_) {
-            CanStatus status = CanStatus::Empty;
-            if (!refill(status)) return status;
-        }
+        const CanStatus ring = take_from_ring(out);
+        if (ring != CanStatus::Empty) return ring;
+        CanStatus status = CanStatus::Empty;
+        if (!refill(status)) return status;
+    }
+}
+
+CanStatus SocketCanPort::receive_buffered(CanFrame& out) {
+    if (fd_ < 0) return not_open("receive");
+    return take_from_ring(out);
+}
+
+CanStatus SocketCanPort::take_from_ring(CanFrame& out) {
+    while (rx_next_ < rx_count_) {
         const mmsghdr& m = rx_msgs_[rx_next_];
         const can_frame& k = rx_frames_[rx_next_];
         ++rx_next_;
@@ -389,6 +401,7 @@ CanStatus SocketCanPort::receive(CanFrame& out) {
         ++counters_.rx_frames;
         return CanStatus::Ok;
     }
+    return CanStatus::Empty;
 }
 
 bool SocketCanPort::drain_wake_socket() {
@@ -427,8 +440,10 @@ CanStatus SocketCanPort::receive_until_from(CanFrame& out, TimeNs now_ns, TimeNs
 
 CanStatus SocketCanPort::wait_for_frame(CanFrame& out, const TimeNs* caller_now_ns, TimeNs deadline_ns) {
     if (fd_ < 0) return not_open("receive_until");
-    // Found empty by the last read and nothing taken since: wait first (see the header).
-    for (bool skip_read = rx_found_empty_;; skip_read = false) {
+    // Found empty by the last read, or all its frames taken after a short batch: wait first
+    // (see the header).
+    const bool ring_done = rx_next_ == rx_count_;
+    for (bool skip_read = rx_found_empty_ || (rx_took_all_ && ring_done);; skip_read = false) {
         if (skip_read) {
             if (tx_count_ > 0) flush();  // as receive() would: what the step queued goes out first
         } else {

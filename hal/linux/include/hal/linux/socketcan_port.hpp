@@ -78,15 +78,19 @@ public:
     /// rx_invalid; neither is returned. Kernel drops (SO_RXQ_OVFL) are added to
     /// rx_overruns; the kernel reports them with the next frame received after the drop.
     CanStatus receive(CanFrame& out) override;
+    /// The next frame of the ring only (no system call): Empty when the ring is used up.
+    CanStatus receive_buffered(CanFrame& out) override;
     /// receive(), waiting in ppoll() with the time left until deadline_ns on the clock;
     /// Timeout once the deadline has passed with nothing received. With wake filters it
     /// sleeps on the wake socket, not the data socket: it returns frames as soon as a wake
     /// frame has been heard (everything sent before it is queued by then) or at the
     /// deadline, whichever is first. When the last read of the data socket found it empty
-    /// and nothing was taken since (the caller's receive() a moment ago), it goes straight
-    /// to the wait: one system call less per wait, which the wait makes up for (the data
-    /// socket's poll returns at once for a frame that came meanwhile; the wake socket's
-    /// for a wake frame, the frames that end the wait anyway).
+    /// and nothing was taken since (the caller's receive() a moment ago), or returned fewer
+    /// frames than a batch (it took all the socket had) and all of them have been taken, it
+    /// goes straight to the wait: one system call less per wait, which the wait makes up for
+    /// (the data socket's poll returns at once for a frame that came meanwhile; the wake
+    /// socket's for a wake frame, the frames that end the wait anyway, and everything that
+    /// came before the wake frame is then read in order ahead of it).
     CanStatus receive_until(CanFrame& out, TimeNs deadline_ns) override;
     CanStatus receive_until_from(CanFrame& out, TimeNs now_ns, TimeNs deadline_ns) override;
     /// Installs the filters with CAN_RAW_FILTER (see to_kernel_filter()); on a
@@ -121,6 +125,9 @@ private:
     bool open_wake_socket(unsigned int ifindex);
     /// One recvmmsg() into the ring; false when the socket had nothing (or on error: status).
     bool refill(CanStatus& status);
+    /// The next data frame of the ring (error and invalid frames counted, not returned);
+    /// Empty when the ring is used up.
+    CanStatus take_from_ring(CanFrame& out);
     /// Reads and counts what the wake socket holds; false on an error.
     bool drain_wake_socket();
     bool is_wake_frame(const can_frame& k) const;
@@ -152,6 +159,8 @@ private:
     std::size_t rx_next_ = 0, rx_count_ = 0;
     /// The last recvmmsg() of the data socket returned nothing (so the ring is empty too).
     bool rx_found_empty_ = false;
+    /// The last recvmmsg() returned fewer than kRxBatch frames: the socket had no more then.
+    bool rx_took_all_ = false;
 
     // TX queue for sendmmsg().
     bool tx_batching_ = false;
