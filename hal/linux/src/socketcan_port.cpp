@@ -405,21 +405,24 @@ CanStatus SocketCanPort::take_from_ring(CanFrame& out) {
 }
 
 bool SocketCanPort::drain_wake_socket() {
-    can_frame k[8] = {};
-    iovec iov[8];
-    mmsghdr m[8];
+    // As many as a tick can bring in one read: the time master hears a wake frame from every
+    // node per tick (its setpoints), 41 in the paper's fleet.
+    constexpr std::size_t kWakeBatch = kRxBatch;
+    can_frame k[kWakeBatch] = {};
+    iovec iov[kWakeBatch];
+    mmsghdr m[kWakeBatch];
     for (;;) {
-        for (std::size_t i = 0; i < 8; ++i) {
+        for (std::size_t i = 0; i < kWakeBatch; ++i) {
             iov[i] = iovec{&k[i], sizeof(can_frame)};
             m[i] = mmsghdr{};
             m[i].msg_hdr.msg_iov = &iov[i];
             m[i].msg_hdr.msg_iovlen = 1;
         }
-        const int n = ::recvmmsg(wake_fd_, m, 8u, MSG_DONTWAIT, nullptr);
+        const int n = ::recvmmsg(wake_fd_, m, static_cast<unsigned int>(kWakeBatch), MSG_DONTWAIT, nullptr);
         if (n > 0) {
             wakes_heard_ += static_cast<std::uint32_t>(n);
             io_.wake_frames += static_cast<std::uint32_t>(n);
-            if (n < 8) return true;
+            if (static_cast<std::size_t>(n) < kWakeBatch) return true;
             continue;
         }
         const int err = n < 0 ? errno : EAGAIN;
