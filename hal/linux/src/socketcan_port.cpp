@@ -354,6 +354,7 @@ CanStatus SocketCanPort::receive(CanFrame& out) {
 
 CanStatus SocketCanPort::receive_buffered(CanFrame& out) {
     if (fd_ < 0) return not_open("receive");
+    if (tx_count_ > 0) flush();  // as receive(): what the step queued goes out first
     return take_from_ring(out);
 }
 

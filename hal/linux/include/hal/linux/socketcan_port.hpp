@@ -78,7 +78,8 @@ public:
     /// rx_invalid; neither is returned. Kernel drops (SO_RXQ_OVFL) are added to
     /// rx_overruns; the kernel reports them with the next frame received after the drop.
     CanStatus receive(CanFrame& out) override;
-    /// The next frame of the ring only (no system call): Empty when the ring is used up.
+    /// The next frame of the ring only (no read; queued frames are sent first, as by
+    /// receive()): Empty when the ring is used up.
     CanStatus receive_buffered(CanFrame& out) override;
     /// receive(), waiting in ppoll() with the time left until deadline_ns on the clock;
     /// Timeout once the deadline has passed with nothing received. With wake filters it
