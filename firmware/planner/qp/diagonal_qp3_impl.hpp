@@ -35,12 +35,9 @@
 namespace fleet::planner::qp {
 
 namespace diagonal_detail {
-constexpr float kInf = std::numeric_limits<float>::infinity();
-/// Violation tolerance: kFeasTol (|v|_max + |c_i|), the general solver's rule in distances.
-constexpr float kFeasTol = detail::kFeasTol;
-/// A row is dependent on the active set when its part outside their span is below kDepTol
-/// of its (unit) length, as in the general solver.
-constexpr float kDepTol2 = detail::kDepTol2;
+// Tolerances are the general solver's (detail::kFeasTol, kDepTol, kDepTol2 of
+// dense_qp_impl.hpp): violation below -kFeasTol (|v|_max + |c_i|) in distances, dependence
+// below kDepTol of a row's (unit) length.
 
 /// Row loops run over all M rows where the target has vector instructions (a fixed trip
 /// count the compiler vectorises; the masks keep rows past p.rows out), over the p.rows rows
@@ -104,7 +101,7 @@ struct DiagonalQp3<M>::Work {
     int slacks_and_pick() {
         using namespace diagonal_detail;
         for (int k = 0; k < 3; ++k) vmax = detail::max_f(vmax, std::fabs(v[k]));
-        const float v_0 = v[0], v_1 = v[1], v_2 = v[2], tol_v = kFeasTol * vmax;
+        const float v_0 = v[0], v_1 = v[1], v_2 = v[2], tol_v = detail::kFeasTol * vmax;
         for (int i = 0; i < loop; ++i) s[i] = n0[i] * v_0 + n1[i] * v_1 + n2[i] * v_2 - c[i];
         int pick = -1;
         float best = 0.0f;
@@ -173,13 +170,13 @@ struct DiagonalQp3<M>::Work {
         ac[q] = c[i];
         lam[q] = lam_i;
         act[q] = i;
-        tol[i] = diagonal_detail::kInf;
+        tol[i] = detail::kInf;
         ++q;
         rebuild();
     }
 
     void drop(int j) {
-        tol[act[j]] = diagonal_detail::kFeasTol * std::fabs(c[act[j]]);
+        tol[act[j]] = detail::kFeasTol * std::fabs(c[act[j]]);
         for (int k = j; k + 1 < q; ++k) {
             for (int e = 0; e < 3; ++e) an[k][e] = an[k + 1][e];
             ac[k] = ac[k + 1];
@@ -291,7 +288,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
         w.n1[i] = masked(m1 * il, keep);
         w.n2[i] = masked(m2 * il, keep);
         w.c[i] = masked(ci, keep);
-        w.tol[i] = masked(kFeasTol * std::fabs(ci), keep) + masked(kInf, ~keep);
+        w.tol[i] = masked(detail::kFeasTol * std::fabs(ci), keep) + masked(detail::kInf, ~keep);
     }
     if (bad != 0) return false;
     float probe = 0.0f;
@@ -312,7 +309,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
             float m[3], z[3], r[3], zz;
             w.row(i, m);
             w.direction(m, z, zz, r);
-            if (zz > kDepTol2) w.add(i, 0.0f);
+            if (zz > detail::kDepTol2) w.add(i, 0.0f);
         }
         while (w.q > 0) {
             const int worst = w.equality_optimum();
@@ -341,7 +338,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
                 if (it >= kMaxIterations) return false;
                 float z[3], r[3], zz;
                 w.direction(m, z, zz, r);
-                const bool dependent = !(zz > kDepTol2);
+                const bool dependent = !(zz > detail::kDepTol2);
                 // Partial step: the largest dual step keeping the active multipliers >= 0
                 // (compared without dividing). For a dependent row, rounding-level r_j must not
                 // count.

@@ -328,15 +328,13 @@ bool SocketCanPort::refill(CanStatus& status) {
         const int n = ::recvmmsg(fd_, rx_msgs_, static_cast<unsigned int>(kRxBatch), MSG_DONTWAIT, nullptr);
         if (n > 0) {
             rx_count_ = static_cast<std::size_t>(n);
-            rx_found_empty_ = false;
             rx_took_all_ = rx_count_ < kRxBatch;  // a short batch: the socket had no more
             return true;
         }
         const int err = n < 0 ? errno : EAGAIN;
         if (err == EINTR) continue;
-        rx_found_empty_ = err == EAGAIN || err == EWOULDBLOCK;
-        rx_took_all_ = false;
-        status = rx_found_empty_ ? CanStatus::Empty : io_error("recvmmsg", err);
+        rx_took_all_ = err == EAGAIN || err == EWOULDBLOCK;  // found empty
+        status = rx_took_all_ ? CanStatus::Empty : io_error("recvmmsg", err);
         return false;
     }
 }
@@ -444,10 +442,9 @@ CanStatus SocketCanPort::receive_until_from(CanFrame& out, TimeNs now_ns, TimeNs
 
 CanStatus SocketCanPort::wait_for_frame(CanFrame& out, const TimeNs* caller_now_ns, TimeNs deadline_ns) {
     if (fd_ < 0) return not_open("receive_until");
-    // Found empty by the last read, or all its frames taken after a short batch: wait first
-    // (see the header).
-    const bool ring_done = rx_next_ == rx_count_;
-    for (bool skip_read = rx_found_empty_ || (rx_took_all_ && ring_done);; skip_read = false) {
+    // The last read took all the socket had (found it empty, or came back short) and the ring
+    // is used up: wait first (see the header).
+    for (bool skip_read = rx_took_all_ && rx_next_ == rx_count_;; skip_read = false) {
         if (skip_read) {
             if (tx_count_ > 0) flush();  // as receive() would: what the step queued goes out first
         } else {

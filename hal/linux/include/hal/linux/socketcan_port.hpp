@@ -158,9 +158,8 @@ private:
     mmsghdr rx_msgs_[kRxBatch] = {};
     alignas(cmsghdr) unsigned char rx_control_[kRxBatch][kControlBytes] = {};
     std::size_t rx_next_ = 0, rx_count_ = 0;
-    /// The last recvmmsg() of the data socket returned nothing (so the ring is empty too).
-    bool rx_found_empty_ = false;
-    /// The last recvmmsg() returned fewer than kRxBatch frames: the socket had no more then.
+    /// The last recvmmsg() of the data socket took all the socket had then: it returned
+    /// nothing, or fewer than kRxBatch frames.
     bool rx_took_all_ = false;
 
     // TX queue for sendmmsg().
