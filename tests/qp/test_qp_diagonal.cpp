@@ -230,3 +230,76 @@ TEST(QpDiagonal, RowsWrittenAtAnyScaleGiveTheSameOptimum) {
     }
     CHECK_TEXT(failed == 0, (format("%d of 2000 scaled problems differ", failed) + report).c_str());
 }
+
+namespace {
+
+/// The straight-line path against the general active-set loop of the same solver: same
+/// active set, same iterations, u and lambda equal to a few float ulps (bit for bit where the
+/// compiler contracts neither path into fused multiply-adds, as on x86-64).
+struct PathTally {
+    int checked = 0, failed = 0, straight = 0;
+    std::string report;
+};
+
+void compare_paths(const Problem& p, std::uint32_t seed, PathTally& t) {
+    DiagonalQp3<kRows> with_path, loop_only;
+    loop_only.set_straight_line(false);
+    Solution a, b;
+    const auto sa = with_path.solve(p, a, false);
+    const auto sb = loop_only.solve(p, b, false);
+    ++t.checked;
+    t.straight += static_cast<int>(with_path.straight_line_solves());
+    CHECK_EQUAL(0u, loop_only.straight_line_solves());
+    double scale = 0.0;
+    for (int k = 0; k < 3; ++k) scale = std::max(scale, std::fabs(static_cast<double>(b.u(k))));
+    double lscale = 0.0;
+    for (int i = 0; i < p.rows; ++i) lscale = std::max(lscale, std::fabs(static_cast<double>(b.lambda(i))));
+    const double ulps = 4.0 * 1.1920929e-7;
+    std::string why;
+    if (sa != sb || a.active_mask != b.active_mask || a.iterations != b.iterations || a.active_count != b.active_count)
+        why += format("\n  status %d/%d mask %#x/%#x iterations %d/%d", static_cast<int>(sa), static_cast<int>(sb), a.active_mask,
+                      b.active_mask, a.iterations, b.iterations);
+    for (int k = 0; k < 3; ++k)
+        if (!(std::fabs(static_cast<double>(a.u(k)) - b.u(k)) <= ulps * scale)) why += format("\n  u(%d) %.9g vs %.9g", k, a.u(k), b.u(k));
+    for (int i = 0; i < p.rows; ++i)
+        if (!(std::fabs(static_cast<double>(a.lambda(i)) - b.lambda(i)) <= ulps * lscale))
+            why += format("\n  lambda(%d) %.9g vs %.9g", i, a.lambda(i), b.lambda(i));
+    if (!why.empty()) {
+        if (t.failed < 5) t.report += format("\n[seed %u]", seed) + why;
+        ++t.failed;
+    }
+}
+
+}  // namespace
+
+TEST(QpDiagonal, TheStraightLinePathIsTheActiveSetLoopShortened) {
+    PathTally ugv, vehicles, near, random;
+    for (int k = 0; k < 3000; ++k) {
+        {
+            std::mt19937 rng(33000000u + static_cast<std::uint32_t>(k));
+            compare_paths(ugv_instance(rng, 0, false), 33000000u + k, ugv);
+        }
+        {
+            std::mt19937 rng(36000000u + static_cast<std::uint32_t>(k));
+            compare_paths(ugv_instance(rng, 8, false), 36000000u + k, vehicles);
+        }
+        std::mt19937 rng(34000000u + static_cast<std::uint32_t>(k));
+        compare_paths(ugv_instance(rng, 8, true), 34000000u + k, near);
+    }
+    for (std::uint32_t seed = 35000000u; seed < 35004000u; ++seed) {
+        auto inst = make_instance<3, kRows>(seed);
+        for (int r = 0; r < 3; ++r)  // the diagonal of H only: the special case's own problems
+            for (int c = 0; c < 3; ++c)
+                if (r != c) inst.p.H(r, c) = 0.0f;
+        compare_paths(inst.p, seed, random);
+    }
+    for (const auto* t : {&ugv, &vehicles, &near, &random}) {
+        const std::string label = format("%d of %d differ, %d finished on the straight line", t->failed, t->checked, t->straight);
+        CHECK_TEXT(t->failed == 0, (label + t->report).c_str());
+        // Both ways are exercised: most solves end on the line, some go on in the loop.
+        CHECK_TEXT(t->straight > 0 && t->straight < t->checked, label.c_str());
+    }
+    // The UGV's own instances (3 obstacle rows, box, slack): the line is the common case
+    // (2 555 of 3 000 when written; 1 653 of 3 000 with 8 vehicle rows, which drop more often).
+    CHECK_TEXT(ugv.straight * 10 >= ugv.checked * 8, format("UGV: %d of %d on the straight line", ugv.straight, ugv.checked).c_str());
+}

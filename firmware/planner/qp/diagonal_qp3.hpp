@@ -49,6 +49,13 @@ public:
         return general_.prepare(H);
     }
 
+    /// Cold solves run a straight-line path first (the general active-set loop's arithmetic for
+    /// up to three full steps, no drop, no refinement) and the loop only when it cannot finish;
+    /// off runs every solve through the loop, which tests compare the path with.
+    void set_straight_line(bool on) { straight_line_ = on; }
+    /// Solves the straight-line path finished since construction (monotonic).
+    std::uint32_t straight_line_solves() const { return straight_line_solves_; }
+
     QpPath last_path() const { return last_path_; }
     /// Solves handed to the general solver since construction (monotonic).
     std::uint32_t general_solves() const { return general_solves_; }
@@ -61,6 +68,9 @@ private:
     void set_h(const Eigen::Matrix<float, 3, 3>& H);
     /// The special case; false when it does not apply or cannot certify an optimum.
     bool solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start);
+    /// Writes out from the work's active set (and keeps it for a warm start); false when the
+    /// result is not finite.
+    bool report(const Work& w, int it, int rows, QpSolution<3, M>& out);
 
     DenseQp<3, M> general_;
     bool h_cached_ = false;
@@ -72,6 +82,8 @@ private:
     int warm_p_rows_ = -1;      ///< its p.rows: a different count means a different problem
     QpPath last_path_ = QpPath::General;
     std::uint32_t general_solves_ = 0;
+    bool straight_line_ = true;
+    std::uint32_t straight_line_solves_ = 0;
 };
 
 }  // namespace fleet::planner::qp

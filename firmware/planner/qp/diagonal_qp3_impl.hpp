@@ -21,6 +21,9 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "diagonal_qp3.hpp"
 
@@ -68,11 +71,11 @@ inline void cross3(const float* a, const float* b, float* c) {
 
 template <int M>
 struct DiagonalQp3<M>::Work {
-    float n0[kMs], n1[kMs], n2[kMs];  ///< unit normals n_i by component (0: zero or unused row)
-    float c[kMs];    ///< c_i (0 for an unused row)
+    alignas(16) float n0[kMs], n1[kMs], n2[kMs];  ///< unit normals n_i by component (0: zero or unused row)
+    alignas(16) float c[kMs];    ///< c_i (0 for an unused row)
     float il[kMs];   ///< 1 / |m_i|: lambda_i = lam_i il_i
-    float tol[kMs];  ///< kFeasTol |c_i|; +inf while row i is active and for an unused row
-    float s[kMs];    ///< slacks at v
+    alignas(16) float tol[kMs];  ///< kFeasTol |c_i|; +inf while row i is active and for an unused row
+    alignas(16) float s[kMs];    ///< slacks at v
     float v0[3];
     float v[3];
     float vmax = 0.0f;  ///< largest |v_k| so far (rounding of v is a few ulps of it)
@@ -102,12 +105,40 @@ struct DiagonalQp3<M>::Work {
         using namespace diagonal_detail;
         for (int k = 0; k < 3; ++k) vmax = detail::max_f(vmax, std::fabs(v[k]));
         const float v_0 = v[0], v_1 = v[1], v_2 = v[2], tol_v = detail::kFeasTol * vmax;
-        for (int i = 0; i < loop; ++i) s[i] = n0[i] * v_0 + n1[i] * v_1 + n2[i] * v_2 - c[i];
+#if defined(__SSE2__)
+        // From 16 rows an SSE scan without branches: a min reduction, then the first row that
+        // equals it (the scalar scan's pick, bit for bit). With 8 rows the scalar scan's
+        // branches predict well and let the step start early; it measured faster there.
+        if constexpr (M % 4 == 0 && M >= 16) {
+            const __m128 x0 = _mm_set1_ps(v_0), x1 = _mm_set1_ps(v_1), x2 = _mm_set1_ps(v_2), tv = _mm_set1_ps(tol_v);
+            __m128 viol4[kMs / 4];
+            __m128 best = _mm_setzero_ps();
+            for (int b = 0; b < M / 4; ++b) {
+                const __m128 sb = _mm_sub_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(n0 + 4 * b), x0), _mm_mul_ps(_mm_load_ps(n1 + 4 * b), x1)),
+                                                        _mm_mul_ps(_mm_load_ps(n2 + 4 * b), x2)),
+                                             _mm_load_ps(c + 4 * b));
+                _mm_store_ps(s + 4 * b, sb);
+                viol4[b] = _mm_add_ps(_mm_add_ps(sb, tv), _mm_load_ps(tol + 4 * b));
+                best = _mm_min_ps(viol4[b], best);
+            }
+            best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(2, 3, 0, 1)));
+            best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(1, 0, 3, 2)));
+            unsigned bits = 0;
+            for (int b = M / 4 - 1; b >= 0; --b)
+                bits = (bits << 4) | static_cast<unsigned>(_mm_movemask_ps(_mm_cmpeq_ps(viol4[b], best)));
+            return _mm_cvtss_f32(best) < 0.0f ? __builtin_ctz(bits) : -1;
+        }
+#endif
+        const int n = diagonal_detail::kRowLoop ? M : loop;  // a constant trip count vectorises whole
+        float viol[kMs];
+        for (int i = 0; i < n; ++i) {
+            s[i] = n0[i] * v_0 + n1[i] * v_1 + n2[i] * v_2 - c[i];
+            viol[i] = s[i] + tol_v + tol[i];  // < 0: violated (never for NaN)
+        }
         int pick = -1;
         float best = 0.0f;
-        FLEET_DIAG_QP_UNROLL for (int i = 0; i < loop; ++i) {
-            const float viol = s[i] + tol_v + tol[i];  // < 0: violated (never for NaN)
-            if (viol < best) best = viol, pick = i;
+        FLEET_DIAG_QP_UNROLL for (int i = 0; i < n; ++i) {
+            if (viol[i] < best) best = viol[i], pick = i;
         }
         return pick;
     }
@@ -186,6 +217,117 @@ struct DiagonalQp3<M>::Work {
         --q;
         lam[q] = 0.0f;
         rebuild();
+    }
+
+    /// The cold solve's common paths in straight-line code: from v0, add the most violated row
+    /// up to three times, each a full step (no multiplier reaching zero on the way, no
+    /// dependent row), and the result not drifted (no refinement). The arithmetic is the
+    /// general loop's, operation for operation, without its active-set bookkeeping. Returns
+    /// true when the solve is done (v, q, act, lam set); false when it needs the general loop,
+    /// with the work in the loop's state after the `it` steps taken (the loop goes on from
+    /// there).
+    bool straight_line(int& it) {
+        using namespace diagonal_detail;
+        float m1[3], m2[3], m3[3], z[3];
+        it = 0;
+        const int i = slacks_and_pick();
+        if (i < 0) return true;
+        // q = 0 -> 1: z = n_i, |z|^2 = |n_i|^2.
+        row(i, m1);
+        const float zz1 = dot3(m1, m1);
+        if (!(zz1 > detail::kDepTol2)) return false;
+        const float t1 = -s[i] / zz1;
+        for (int k = 0; k < 3; ++k) v[k] += t1 * m1[k];
+        float lam1 = t1;
+        tol[i] = detail::kInf;
+        it = 1;
+        const int j = slacks_and_pick();
+        if (j < 0) return finish(1, i, -1, -1, lam1, 0.0f, 0.0f);
+        // q = 1 -> 2: p_1 = n_1 / |n_1|^2, z = (n_1 x m) x n_1 / |n_1|^2.
+        row(j, m2);
+        float lam2;
+        {
+            const float inv_nn1 = 1.0f / dot3(m1, m1);
+            float p1[3], w[3];
+            for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
+            const float r1 = dot3(p1, m2);
+            cross3(m1, m2, w);
+            cross3(w, m1, z);
+            for (int k = 0; k < 3; ++k) z[k] *= inv_nn1;
+            const float zz = dot3(w, w) * inv_nn1;
+            const float s_pick = s[j];
+            // dependent, or a partial step (a drop): the general loop
+            if (!(zz > detail::kDepTol2) || (r1 > 0.0f && lam1 * zz < -s_pick * r1))
+                return hand_over(1, i, -1, -1, lam1, 0.0f, 0.0f);
+            const float t = -s_pick / zz;
+            for (int k = 0; k < 3; ++k) v[k] += t * z[k];
+            lam1 = detail::pos_part(lam1 - t * r1);
+            lam2 = t;
+        }
+        tol[j] = detail::kInf;
+        it = 2;
+        const int l = slacks_and_pick();
+        if (l < 0) return finish(2, i, j, -1, lam1, lam2, 0.0f);
+        // q = 2 -> 3: d = n_1 x n_2, p_1 = (n_2 x d) / |d|^2, p_2 = (d x n_1) / |d|^2,
+        // z = d (d.m) / |d|^2.
+        row(l, m3);
+        float lam3;
+        {
+            float dd[3], t3[3], p1[3], p2[3];
+            cross3(m1, m2, dd);
+            const float inv_dd2 = 1.0f / dot3(dd, dd);
+            cross3(m2, dd, t3);
+            for (int k = 0; k < 3; ++k) p1[k] = t3[k] * inv_dd2;
+            cross3(dd, m1, t3);
+            for (int k = 0; k < 3; ++k) p2[k] = t3[k] * inv_dd2;
+            const float r1 = dot3(p1, m3), r2 = dot3(p2, m3);
+            const float dm = dot3(dd, m3);
+            for (int k = 0; k < 3; ++k) z[k] = dd[k] * (dm * inv_dd2);
+            const float zz = dm * dm * inv_dd2;
+            const float s_pick = s[l];
+            // the general loop's partial-step choice: the smallest lam_j / r_j over r_j > 0
+            int lim = -1;
+            float lam_l = 0.0f, r_l = 1.0f;
+            if (r1 > 0.0f) lim = 0, lam_l = lam1, r_l = r1;
+            if (r2 > 0.0f && (lim < 0 || lam2 * r_l < lam_l * r2)) lim = 1, lam_l = lam2, r_l = r2;
+            if (!(zz > detail::kDepTol2) || (lim >= 0 && lam_l * zz < -s_pick * r_l))
+                return hand_over(2, i, j, -1, lam1, lam2, 0.0f);
+            const float t = -s_pick / zz;
+            for (int k = 0; k < 3; ++k) v[k] += t * z[k];
+            lam1 = detail::pos_part(lam1 - t * r1);
+            lam2 = detail::pos_part(lam2 - t * r2);
+            lam3 = t;
+        }
+        tol[l] = detail::kInf;
+        it = 3;
+        if (slacks_and_pick() >= 0) return hand_over(3, i, j, l, lam1, lam2, lam3);
+        return finish(3, i, j, l, lam1, lam2, lam3);
+    }
+
+    /// straight_line's end: the general loop's refinement test; a drifted result goes there.
+    bool finish(int q_end, int i, int j, int l, float lam1, float lam2, float lam3) {
+        float v_abs = 0.0f;
+        for (int k = 0; k < 3; ++k) v_abs = detail::max_f(v_abs, std::fabs(v[k]));
+        if (vmax > detail::kRefineRatio * v_abs) return hand_over(q_end, i, j, l, lam1, lam2, lam3);
+        q = q_end;  // what report() reads
+        act[0] = i, act[1] = j, act[2] = l;
+        lam[0] = lam1, lam[1] = lam2, lam[2] = lam3;
+        return true;
+    }
+
+    /// Writes straight_line's active set as the general loop keeps it (the dual vectors too).
+    bool hand_over(int q_now, int i, int j, int l, float lam1, float lam2, float lam3) {
+        const int rows_now[3] = {i, j, l};
+        const float lams[3] = {lam1, lam2, lam3};
+        q = q_now;
+        for (int e = 0; e < q_now; ++e) {
+            row(rows_now[e], an[e]);
+            ac[e] = c[rows_now[e]];
+            lam[e] = lams[e];
+            act[e] = rows_now[e];
+        }
+        rebuild();
+        return false;
     }
 
     /// v = the optimum with the active rows as equalities; lam its multipliers (unclamped).
@@ -276,7 +418,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
     const float* bp = p.b.data();
     const float is0 = inv_sqrt_h_[0], is1 = inv_sqrt_h_[1], is2 = inv_sqrt_h_[2];
     std::int32_t bad = 0;
-    for (int i = 0; i < w.loop; ++i) {
+    for (int i = 0; i < (kRowLoop ? M : rows); ++i) {
         const std::int32_t keep = -static_cast<std::int32_t>(i < rows);  // all ones: a used row
         const float m0 = a0[i] * is0, m1 = a1[i] * is1, m2 = a2[i] * is2;
         const float len2 = m0 * m0 + m1 * m1 + m2 * m2 + std::numeric_limits<float>::min();
@@ -301,9 +443,15 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
     if (!(probe == 0.0f)) return false;
 
     int it = 0;
+    const bool warm = warm_start && warm_p_rows_ == rows && warm_count_ > 0;
+    if (!warm && straight_line_ && w.straight_line(it)) {
+        if (!report(w, it, rows, out)) return false;
+        ++straight_line_solves_;
+        return true;
+    }
     // Warm start: the previous active set as equalities (rows now dependent left out), the
     // most negative multiplier dropped until all are >= 0: a dual-feasible start.
-    if (warm_start && warm_p_rows_ == rows) {
+    if (warm) {
         for (int j = 0; j < warm_count_; ++j) {
             const int i = warm_rows_[j];
             float m[3], z[3], r[3], zz;
@@ -377,8 +525,13 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
         w.vmax = 0.0f;  // slacks_and_pick takes it from the refined v
     }
 
-    // Report; a non-finite result (float overflow on extreme finite data) goes to the
-    // general solver, which says so.
+    return report(w, it, rows, out);
+}
+
+template <int M>
+bool DiagonalQp3<M>::report(const Work& w, int it, int rows, QpSolution<3, M>& out) {
+    // A non-finite result (float overflow on extreme finite data) goes to the general
+    // solver, which says so.
     float u[3], lam_out[3];
     float out_probe = 0.0f;
     for (int k = 0; k < 3; ++k) {
