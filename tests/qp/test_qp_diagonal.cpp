@@ -303,3 +303,35 @@ TEST(QpDiagonal, TheStraightLinePathIsTheActiveSetLoopShortened) {
     // (2 555 of 3 000 when written; 1 653 of 3 000 with 8 vehicle rows, which drop more often).
     CHECK_TEXT(ugv.straight * 10 >= ugv.checked * 8, format("UGV: %d of %d on the straight line", ugv.straight, ugv.checked).c_str());
 }
+
+TEST(QpDiagonal, TheWarmStraightLineIsTheWarmLoopShortened) {
+    // Smooth sequences (f and b drifting a little per step, as a controller's QP does), solved
+    // warm by both ways from their own previous results.
+    int steps = 0, failed = 0, straight = 0;
+    std::string report;
+    for (std::uint32_t seed = 37000000u; seed < 37000200u; ++seed) {
+        std::mt19937 rng(seed);
+        Problem p = ugv_instance(rng, seed % 2 == 0 ? 0 : 8, false);
+        DiagonalQp3<kRows> with_path, loop_only;
+        loop_only.set_straight_line(false);
+        for (int k = 0; k < 40; ++k, ++steps) {
+            for (int c = 0; c < 2; ++c) p.f(c) += static_cast<float>(uniform(rng, -0.05, 0.05));
+            for (int i = 0; i < 3; ++i) p.b(i) += static_cast<float>(uniform(rng, -0.01, 0.01));
+            Solution a, b;
+            const std::uint32_t before = with_path.straight_line_solves();
+            with_path.solve(p, a, true);
+            loop_only.solve(p, b, true);
+            straight += static_cast<int>(with_path.straight_line_solves() - before);
+            bool same = a.status == b.status && a.active_mask == b.active_mask && a.iterations == b.iterations;
+            for (int c = 0; c < 3; ++c) same = same && std::fabs(a.u(c) - b.u(c)) <= 1e-6f * (1.0f + std::fabs(b.u(c)));
+            for (int i = 0; i < p.rows; ++i) same = same && std::fabs(a.lambda(i) - b.lambda(i)) <= 1e-6f * (1.0f + std::fabs(b.lambda(i)));
+            if (!same) {
+                if (failed < 5) report += format("\n[seed %u step %d] mask %#x/%#x u0 %.9g/%.9g", seed, k, a.active_mask, b.active_mask, a.u(0), b.u(0));
+                ++failed;
+            }
+        }
+    }
+    const std::string label = format("%d of %d warm steps differ, %d finished on the straight line", failed, steps, straight);
+    CHECK_TEXT(failed == 0, (label + report).c_str());
+    CHECK_TEXT(straight > 0 && straight < steps, label.c_str());  // both ways exercised
+}

@@ -49,9 +49,10 @@ public:
         return general_.prepare(H);
     }
 
-    /// Cold solves run a straight-line path first (the general active-set loop's arithmetic for
-    /// up to three full steps, no drop, no refinement) and the loop only when it cannot finish;
-    /// off runs every solve through the loop, which tests compare the path with.
+    /// Cold solves, and warm ones from a single row, run a straight-line path first (the
+    /// active-set loop's arithmetic for its common course: up to three full steps, or the warm
+    /// row kept, no drop, at most one refinement) and the loop from where it ends; off runs
+    /// every solve through the loop, which tests compare the path with.
     void set_straight_line(bool on) { straight_line_ = on; }
     /// Solves the straight-line path finished since construction (monotonic).
     std::uint32_t straight_line_solves() const { return straight_line_solves_; }

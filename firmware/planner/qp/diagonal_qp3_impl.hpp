@@ -86,6 +86,7 @@ struct DiagonalQp3<M>::Work {
     int act[3] = {0, 0, 0};
     int q = 0;
     int loop = 0;  ///< trip count of the row loops (kRowLoop)
+    int refines = 0;  ///< refinement rounds done (a straight line hands over after its first)
     float pd[3][3];
     float d[3];           ///< q = 2: n_1 x n_2
     float inv_dd = 0.0f;  ///< q = 2: 1 / |d|^2
@@ -219,9 +220,9 @@ struct DiagonalQp3<M>::Work {
         rebuild();
     }
 
-    /// The cold solve's common paths in straight-line code: from v0, add the most violated row
+    /// The cold solve's common course in straight-line code: from v0, add the most violated row
     /// up to three times, each a full step (no multiplier reaching zero on the way, no
-    /// dependent row), and the result not drifted (no refinement). The arithmetic is the
+    /// dependent row), then finish(): at most one refinement. The arithmetic is the
     /// general loop's, operation for operation, without its active-set bookkeeping. Returns
     /// true when the solve is done (v, q, act, lam set); false when it needs the general loop,
     /// with the work in the loop's state after the `it` steps taken (the loop goes on from
@@ -304,11 +305,43 @@ struct DiagonalQp3<M>::Work {
         return finish(3, i, j, l, lam1, lam2, lam3);
     }
 
-    /// straight_line's end: the general loop's refinement test; a drifted result goes there.
+    /// A warm start from one row in straight-line code (the loop's arithmetic): the row as an
+    /// equality, done when its multiplier is >= 0 and no row is violated. Otherwise the work
+    /// is in the loop's state after the warm start, `it` the drops taken.
+    bool warm_line(int i, int& it) {
+        using namespace diagonal_detail;
+        float m1[3], p1[3], dw[3];
+        row(i, m1);
+        it = 0;
+        if (!(dot3(m1, m1) > detail::kDepTol2)) return false;  // dependent (a zero row): left out
+        const float inv_nn1 = 1.0f / dot3(m1, m1);
+        for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
+        const float res = c[i] - dot3(m1, v0);
+        for (int k = 0; k < 3; ++k) dw[k] = 0.0f + res * p1[k];
+        const float lam1 = dot3(p1, dw);
+        if (lam1 < 0.0f) {  // dropped: the loop starts from v0
+            it = 1;
+            return false;
+        }
+        for (int k = 0; k < 3; ++k) v[k] = v0[k] + dw[k];
+        tol[i] = detail::kInf;
+        if (slacks_and_pick() >= 0) return hand_over(1, i, -1, -1, lam1, 0.0f, 0.0f);
+        return finish(1, i, -1, -1, lam1, 0.0f, 0.0f);
+    }
+
+    /// The straight lines' end, as the general loop ends: a drifted result (the rows undid most
+    /// of v0: a nominal velocity far beyond the box) is refined once and the rows checked
+    /// again; one violated then goes to the loop (its second round).
     bool finish(int q_end, int i, int j, int l, float lam1, float lam2, float lam3) {
         float v_abs = 0.0f;
         for (int k = 0; k < 3; ++k) v_abs = detail::max_f(v_abs, std::fabs(v[k]));
-        if (vmax > detail::kRefineRatio * v_abs) return hand_over(q_end, i, j, l, lam1, lam2, lam3);
+        if (vmax > detail::kRefineRatio * v_abs) {
+            hand_over(q_end, i, j, l, lam1, lam2, lam3);
+            refine();
+            refines = 1;
+            vmax = 0.0f;  // slacks_and_pick takes it from the refined v
+            return slacks_and_pick() < 0;
+        }
         q = q_end;  // what report() reads
         act[0] = i, act[1] = j, act[2] = l;
         lam[0] = lam1, lam[1] = lam2, lam[2] = lam3;
@@ -450,8 +483,15 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
         return true;
     }
     // Warm start: the previous active set as equalities (rows now dependent left out), the
-    // most negative multiplier dropped until all are >= 0: a dual-feasible start.
-    if (warm) {
+    // most negative multiplier dropped until all are >= 0: a dual-feasible start. One row
+    // (the UGV's common case) in straight-line code.
+    if (warm && warm_count_ == 1 && straight_line_) {
+        if (w.warm_line(warm_rows_[0], it)) {
+            if (!report(w, it, rows, out)) return false;
+            ++straight_line_solves_;
+            return true;
+        }
+    } else if (warm) {
         for (int j = 0; j < warm_count_; ++j) {
             const int i = warm_rows_[j];
             float m[3], z[3], r[3], zz;
@@ -475,7 +515,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
     // undid most of v0), the result is refined on its active set and the rows are checked
     // again with the tolerance back at |v|; the loop goes on if one now fails (the general
     // solver's rule).
-    for (int refines = 0;;) {
+    for (int refines = w.refines;;) {
         const int it_round = it;
         for (int pick; (pick = w.slacks_and_pick()) >= 0;) {
             float m[3];
