@@ -73,7 +73,9 @@ EngineStatus Engine::begin(const CompiledSpec& spec, const Population& pop, Cell
         const Stream& s = streams_[i];
         for (std::uint32_t inst = 0; inst < s.instances; ++inst) {
             Cell* st = arena_.at(s.state_off + inst * s.state_stride);
-            if (s.kind == Kind::Eventually || s.kind == Kind::Always) {
+            if (s.running) {
+                arena_.at(s.state_off + inst)->f = s.kind == Kind::Eventually ? kNegInf : kPosInf;  // sup/inf of nothing
+            } else if (s.kind == Kind::Eventually || s.kind == Kind::Always) {
                 MonoDeque(st, s.window, s.kind == Kind::Eventually).reset();
             } else if (s.kind == Kind::Until) {
                 UntilWindow(st, s.window).reset();
@@ -138,6 +140,11 @@ bool Engine::plan(std::uint16_t ast, const std::uint16_t* binders, std::uint8_t 
         // F/G: the monotone deque never holds more than one entry per remaining output + 1.
         s.window = s.kind == Kind::Until ? width : min_u(width, sat_add(need, 2));
         s.gwindow = min_u(n.a_ticks + 1u, sat_add(need, 2));
+        // Only rho(., 0) is asked for: every sample pushed (in >= a = the last window start)
+        // leaves the deque one entry, the extremum so far, and its one output is that entry;
+        // a running value per instance does the same (streams carry no NaN: Sample outputs
+        // are checked), with a loop over contiguous cells instead of a deque per instance.
+        s.running = fast_ && windowed && need == 0;
     }
     if (stream_count_ >= kMaxNodes) {
         status_ = EngineStatus::TooManyStreamNodes;
@@ -360,6 +367,34 @@ void Engine::run_sample_rows(const Stream& s, const Snapshot& snap, const RingRo
     const std::uint32_t m = layout.size();
     const ExprRef e = spec_->nodes[s.ast].expr;
     LocRef env[kMaxBinderDepth] = {};
+    if (fast_) {
+        // Each type's locations of the row are consecutive in the snapshot: evaluated in place.
+        for (std::uint32_t row = 0; m > 0 && row < s.instances; row += m) {
+            decode(s, row, env);
+            for (std::uint8_t k = 0; k < kTypeCount; ++k) {
+                const LocType type = static_cast<LocType>(k);
+                const AgentIndex c = layout.count(type);
+                const Location* const base = snap.of_type(type);
+                const std::uint32_t at = row + layout.offset(type);
+                for (AgentIndex i = 0; i < c; i = static_cast<AgentIndex>(i + kSpanBatch)) {
+                    const std::uint8_t n = static_cast<std::uint8_t>(c - i < kSpanBatch ? c - i : kSpanBatch);
+                    float v[kSpanBatch];
+                    eval_expr_span(*spec_, e, snap, env, inner, base + i, n, v);
+                    bool nan = false;
+                    for (std::uint8_t j = 0; j < n; ++j) nan |= v[j] != v[j];
+                    if (nan) {
+                        for (std::uint8_t j = 0; j < n; ++j) out[at + i + j] = checked(s, v[j]);
+                    } else if (out.stride == 1) {
+                        Cell* const dst = out.base + at + i;
+                        for (std::uint8_t j = 0; j < n; ++j) dst[j].f = v[j];
+                    } else {
+                        for (std::uint8_t j = 0; j < n; ++j) out[at + i + j] = v[j];
+                    }
+                }
+            }
+        }
+        return;
+    }
     for (std::uint32_t row = 0; m > 0 && row < s.instances; row += m) {
         decode(s, row, env);
         // The row's locations in slot order: the layout's types one after another.
@@ -388,6 +423,36 @@ void Engine::run_temporal(Stream& s, std::uint32_t k) {
     const bool is_max = s.kind == Kind::Eventually;
     const Stream& c = streams_[s.child[0]];
     std::uint32_t in = 0;
+    if (s.running) {
+        // MonoDeque::push/front of one-entry deques (see plan()): the same comparisons.
+        Cell* const acc = arena_.at(s.state_off);
+        if (input_time(s, k, in)) {
+            if (in >= n.a_ticks && in <= n.b_ticks) {
+                const RingRow in_row = ring_row(c, in);
+                if (in_row.stride == 1) {
+                    const Cell* const v = in_row.base;
+                    if (is_max) {
+                        for (std::uint32_t i = 0; i < s.instances; ++i) acc[i].f = acc[i].f <= v[i].f ? v[i].f : acc[i].f;
+                    } else {
+                        for (std::uint32_t i = 0; i < s.instances; ++i) acc[i].f = acc[i].f >= v[i].f ? v[i].f : acc[i].f;
+                    }
+                } else {
+                    for (std::uint32_t i = 0; i < s.instances; ++i) {
+                        const float v = in_row[i];
+                        const bool dominated = is_max ? acc[i].f <= v : acc[i].f >= v;
+                        acc[i].f = dominated ? v : acc[i].f;
+                    }
+                }
+            }
+            s.next_in = in + 1;
+        }
+        std::uint32_t t = 0;
+        if (!output_time(s, k, t)) return;
+        const RingRow out = ring_row(s, t);
+        for (std::uint32_t i = 0; i < s.instances; ++i) out[i] = acc[i].f;
+        s.next_out = t + 1;
+        return;
+    }
     if (input_time(s, k, in)) {
         // Samples before a_ticks belong to no window; after need + b to none that is asked for.
         if (in >= n.a_ticks && in <= sat_add(s.need, n.b_ticks)) {

@@ -124,6 +124,13 @@ public:
     /// The location behind member slot s of formula f's outermost binder.
     LocRef member_location(std::uint8_t f, SlotIndex s) const;
 
+    /// Test hook, before begin(): false plans and evaluates with the general mechanisms only
+    /// (README §2.6), which the tests compare the fast paths against bit for bit.
+    void set_fast_paths(bool on) {
+        fast_ = on;
+        instant_.set_fast_paths(on);
+    }
+
     /// Cells the last begin() needed (also when it failed with CellsTooFew).
     std::uint32_t cells_required() const { return cells_required_; }
     /// Cells of formula f's state.
@@ -161,6 +168,9 @@ private:
         std::uint32_t aux_off = 0;             ///< Count: lower/upper bound scratch (2 x slots)
         std::uint32_t next_out = 0;            ///< outputs produced (times 0..next_out-1)
         std::uint32_t next_in = 0;             ///< F/G/U: aligned inputs consumed
+        /// F/G asked for one output only (need 0, anchored): the state is one running sup/inf
+        /// per instance, contiguous (cell state_off + inst), not a deque (README §2.6).
+        bool running = false;
     };
 
     // planning
@@ -208,8 +218,9 @@ private:
     WindowBoundShape window_bound_shape(const Stream& s, const Node& n) const;
     Interval window_bound(const Stream& s, std::uint32_t inst, const WindowBoundShape& w, const Interval& c) const;
     /// Bounds of the child's instances first + slot, for the member slots of m, at time t: count written.
-    std::uint16_t member_bounds(std::uint16_t child, std::uint32_t first, std::uint32_t t, const SlotMask& m, Cell* lo,
-                                Cell* hi) const;
+    /// full > 0: m holds exactly slots 0..full-1 (a static domain), walked without its bits.
+    std::uint16_t member_bounds(std::uint16_t child, std::uint32_t first, std::uint32_t t, const SlotMask& m,
+                                std::uint32_t full, Cell* lo, Cell* hi) const;
     Interval bound_count(const Stream& s, std::uint32_t inst) const;
     void publish(bool online);
     void find_member_binder(std::uint8_t f);
@@ -254,6 +265,7 @@ private:
     std::uint32_t window_overflows_ = 0;
     std::uint32_t nan_values_ = 0;
     std::uint8_t planning_formula_ = 0;
+    bool fast_ = true;
 };
 
 }  // namespace fleet::monitor

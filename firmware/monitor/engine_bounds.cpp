@@ -61,7 +61,9 @@ Engine::WindowBoundShape Engine::window_bound_shape(const Stream& s, const Node&
 
 Interval Engine::window_bound(const Stream& s, std::uint32_t inst, const WindowBoundShape& w, const Interval& c) const {
     const bool is_max = s.kind == Kind::Eventually;
-    return window_interval(is_max, w.only, window_seen(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max), c);
+    const float seen = s.running ? arena_.at(s.state_off + inst)->f
+                                 : window_seen(arena_.at(s.state_off + inst * s.state_stride), s.window, is_max);
+    return window_interval(is_max, w.only, seen, c);
 }
 
 Interval Engine::bound_until(const Stream& s, std::uint32_t inst) const {
@@ -97,20 +99,35 @@ Interval Engine::bound_until(const Stream& s, std::uint32_t inst) const {
 // member): the case analysis on the child (final value, Sample, F/G) is done once for all members,
 // not once per member through bound(); a C^op over n agents asks this for n instances every
 // sample (phi2, phi4).
-std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, std::uint32_t t, const SlotMask& m, Cell* lo,
-                                    Cell* hi) const {
+namespace {
+
+// for_each_slot, or (slots > 0: m holds exactly slots 0..slots-1) every slot in order without
+// reading the mask's bits.
+template <typename F>
+void for_each_member(const SlotMask& m, std::uint32_t slots, F&& f) {
+    if (slots > 0) {
+        for (std::uint32_t s = 0; s < slots; ++s) f(static_cast<SlotIndex>(s));
+    } else {
+        for_each_slot(m, f);
+    }
+}
+
+}  // namespace
+
+std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, std::uint32_t t, const SlotMask& m,
+                                    std::uint32_t full, Cell* lo, Cell* hi) const {
     const Stream& c = streams_[child];
     std::uint16_t count = 0;
     if (t < c.next_out) {
         const RingRow row = ring_row(c, t);
-        for_each_slot(m, [&](SlotIndex slot) {
+        for_each_member(m, full, [&](SlotIndex slot) {
             lo[count].f = hi[count].f = row[first + slot];
             ++count;
         });
         return count;
     }
     if (c.kind == Kind::Sample) {  // its next value is the next sample
-        for_each_slot(m, [&](SlotIndex) {
+        for_each_member(m, full, [&](SlotIndex) {
             lo[count].f = kNegInf;
             hi[count].f = kPosInf;
             ++count;
@@ -126,7 +143,18 @@ std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, st
         const RingRow row = known ? ring_row(cc, w.q) : RingRow{nullptr, 0};
         const bool is_max = c.kind == Kind::Eventually;
         Cell* const state = arena_.at(c.state_off);
-        for_each_slot(m, [&](SlotIndex slot) {
+        if (full > 0 && c.running && (open || !w.in_window)) {
+            // Every member's child interval is (-inf, +inf), its seen part contiguous: one
+            // plain loop (phi2, phi4 every sample), window_interval spelt out per case.
+            const Cell* const seen = state + first;
+            for (std::uint32_t i = 0; i < full; ++i) {
+                const float v = seen[i].f;
+                lo[i].f = is_max ? max_f(v, kNegInf) : (w.only ? min_f(v, kNegInf) : kNegInf);
+                hi[i].f = is_max ? (w.only ? max_f(v, kPosInf) : kPosInf) : min_f(v, kPosInf);
+            }
+            return static_cast<std::uint16_t>(full);
+        }
+        for_each_member(m, full, [&](SlotIndex slot) {
             const std::uint32_t inst = first + slot;
             Interval ci{kNegInf, kPosInf};
             if (known) {
@@ -134,7 +162,7 @@ std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, st
             } else if (w.in_window && !open) {
                 ci = value_or_bound(c.child[0], inst, w.q);
             }
-            const float seen = window_seen(state + inst * c.state_stride, c.window, is_max);
+            const float seen = c.running ? state[inst].f : window_seen(state + inst * c.state_stride, c.window, is_max);
             const Interval b = window_interval(is_max, w.only, seen, ci);
             lo[count].f = b.lo;
             hi[count].f = b.hi;
@@ -142,7 +170,7 @@ std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, st
         });
         return count;
     }
-    for_each_slot(m, [&](SlotIndex slot) {
+    for_each_member(m, full, [&](SlotIndex slot) {
         const Interval b = value_or_bound(child, first + slot, t);
         lo[count].f = b.lo;
         hi[count].f = b.hi;
@@ -157,14 +185,16 @@ Interval Engine::bound_count(const Stream& s, std::uint32_t inst) const {
     if (samples_ == 0 || t > last_sample_) return Interval{kNegInf, kPosInf};  // Z_D(t) not sampled yet
     const SlotLayout& layout = layouts_[s.ast];
     SlotMask m;
+    std::uint32_t full = 0;
     if (!n.domain.is_static()) {
         load_mask(s, layout, inst, t, m);
     } else {
         m.fill(layout.size());
+        full = fast_ ? layout.size() : 0u;
     }
     Cell* lo = arena_.at(s.aux_off);
     Cell* hi = lo + layout.size();
-    const std::uint16_t count = member_bounds(s.child[0], inst * layout.size(), t, m, lo, hi);
+    const std::uint16_t count = member_bounds(s.child[0], inst * layout.size(), t, m, full, lo, hi);
     const CountOp op = static_cast<CountOp>(n.op);
     return Interval{count_robustness(op, n.param, lo, count), count_robustness(op, n.param, hi, count)};
 }

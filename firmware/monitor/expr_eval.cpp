@@ -43,22 +43,80 @@ float eval_expr(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const
 
 namespace {
 
+// The batch's varying locations: a pointer per environment, or a run of consecutive locations
+// of one type (a static domain's or a row's members: no pointer array to build or chase).
+struct PtrVary {
+    const Location* const* p;
+    const Location& operator[](std::uint8_t j) const { return *p[j]; }
+};
+struct SpanVary {
+    const Location* p;
+    const Location& operator[](std::uint8_t j) const { return p[j]; }
+};
+
 // Column c[j] = attribute a of location l[j]: the switch on the attribute is outside the loop.
-void gather(const Location* const* l, Attr a, std::uint8_t n, float* c) {
+template <typename Vary>
+void gather(const Vary& l, Attr a, std::uint8_t n, float* c) {
     switch (a) {
-        case Attr::X: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j]->x_m; return;
-        case Attr::Y: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j]->y_m; return;
+        case Attr::X: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j].x_m; return;
+        case Attr::Y: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j].y_m; return;
         case Attr::Cx:
         case Attr::Tx:
         case Attr::Sigma:
-        case Attr::R: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j]->a0; return;
+        case Attr::R: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j].a0; return;
         case Attr::Cy:
-        case Attr::Ty: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j]->a1; return;
+        case Attr::Ty: for (std::uint8_t j = 0; j < n; ++j) c[j] = l[j].a1; return;
     }
 }
 
 void fill(float v, std::uint8_t n, float* c) {
     for (std::uint8_t j = 0; j < n; ++j) c[j] = v;
+}
+
+bool binary(ExprCode c) {
+    return c == ExprCode::Add || c == ExprCode::Sub || c == ExprCode::Mul || c == ExprCode::Min || c == ExprCode::Max ||
+           c == ExprCode::Norm;
+}
+
+float Location::*member_of(Attr a) {
+    switch (a) {
+        case Attr::X: return &Location::x_m;
+        case Attr::Y: return &Location::y_m;
+        case Attr::Cy:
+        case Attr::Ty: return &Location::a1;
+        default: return &Location::a0;
+    }
+}
+
+// x[j] = x[j] op b(j) for j < n: a binary operation whose right operand is a leaf, fused with
+// the leaf (its column is never written). The same expression per lane as the two separate
+// column operations.
+template <typename B>
+void apply(ExprCode op, float* x, std::uint8_t n, const B& b) {
+    switch (op) {
+        case ExprCode::Add: for (std::uint8_t j = 0; j < n; ++j) x[j] = x[j] + b(j); return;
+        case ExprCode::Sub: for (std::uint8_t j = 0; j < n; ++j) x[j] = x[j] - b(j); return;
+        case ExprCode::Mul: for (std::uint8_t j = 0; j < n; ++j) x[j] = x[j] * b(j); return;
+        case ExprCode::Min:
+            for (std::uint8_t j = 0; j < n; ++j) {
+                const float a = b(j);
+                x[j] = x[j] < a ? x[j] : a;
+            }
+            return;
+        case ExprCode::Max:
+            for (std::uint8_t j = 0; j < n; ++j) {
+                const float a = b(j);
+                x[j] = x[j] > a ? x[j] : a;
+            }
+            return;
+        case ExprCode::Norm:
+            for (std::uint8_t j = 0; j < n; ++j) {
+                const float a = b(j);
+                x[j] = std::sqrt(x[j] * x[j] + a * a);
+            }
+            return;
+        default: return;
+    }
 }
 
 }  // namespace
@@ -70,15 +128,31 @@ namespace {
 
 // Inlined into eval_expr_batch: on the firmware (one instance) a call between the two would
 // cost an 8-argument call per batch.
-template <bool kFullWidth>
+template <bool kFullWidth, std::uint8_t kWidth, typename Vary>
 [[gnu::always_inline]] inline void eval_columns(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
-                  const Location* const* vary, std::uint8_t count, float* out) {
-    const std::uint8_t n = kFullWidth ? kExprBatch : count;
-    float col[kMaxExprStack][kExprBatch];
+                  const Vary& vary, std::uint8_t count, float* out, bool fuse) {
+    const std::uint8_t n = kFullWidth ? kWidth : count;
+    float col[kMaxExprStack][kWidth];
     std::uint8_t top = 0;
     const ExprOp* op = spec.ops + e.begin;
     const ExprOp* const end = op + e.len;
     for (; op != end; ++op) {
+        if (fuse && top > 0 && (op->code == ExprCode::Const || op->code == ExprCode::Attr) && op + 1 != end &&
+            binary(op[1].code)) {
+            // A leaf as the right operand of the next operation: one pass instead of two
+            // (phi2's u.x - u.cx, phi3's dist(b, o) - o.r). Lanes past count (full width) are
+            // left as they are: nobody reads them.
+            float* const x = col[top - 1];
+            if (op->code == ExprCode::Attr && op->var == var) {
+                float Location::*const m = member_of(op->attr);
+                apply(op[1].code, x, count, [&](std::uint8_t j) { return vary[j].*m; });
+            } else {
+                const float c = op->code == ExprCode::Const ? op->value : attribute(snap.at(env[op->var]), op->attr);
+                apply(op[1].code, x, n, [c](std::uint8_t) { return c; });
+            }
+            ++op;
+            continue;
+        }
         switch (op->code) {
             case ExprCode::Const: fill(op->value, n, col[top++]); break;
             case ExprCode::Attr:
@@ -94,8 +168,8 @@ template <bool kFullWidth>
                 const Location& fa = snap.at(env[op->var]);
                 const Location& fb = snap.at(env[op->var2]);
                 for (std::uint8_t j = 0; j < count; ++j) {
-                    const Location& la = op->var == var ? *vary[j] : fa;
-                    const Location& lb = op->var2 == var ? *vary[j] : fb;
+                    const Location& la = op->var == var ? vary[j] : fa;
+                    const Location& lb = op->var2 == var ? vary[j] : fb;
                     const float dx = la.x_m - lb.x_m;
                     const float dy = la.y_m - lb.y_m;
                     col[top][j] = std::sqrt(dx * dx + dy * dy);
@@ -166,19 +240,32 @@ template <bool kFullWidth>
     for (std::uint8_t j = 0; j < count; ++j) out[j] = r[j];
 }
 
-}  // namespace
-
-void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
-                     const Location* const* vary, std::uint8_t count, float* out) {
+template <typename Vary>
+void eval_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
+                const Vary& vary, std::uint8_t count, float* out) {
     // Full width only for wide builds' long batches: a domain of 3 members must not cost 32
     // lanes, and the firmware's batches of 8 are short anyway.
     if constexpr (kExprBatch > 8) {
         if (count > 8) {
-            eval_columns<true>(spec, e, snap, env, var, vary, count, out);
+            eval_columns<true, kExprBatch>(spec, e, snap, env, var, vary, count, out, false);
             return;
         }
     }
-    eval_columns<false>(spec, e, snap, env, var, vary, count, out);
+    eval_columns<false, kExprBatch>(spec, e, snap, env, var, vary, count, out, false);
+}
+
+}  // namespace
+
+void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
+                     const Location* const* vary, std::uint8_t count, float* out) {
+    eval_batch(spec, e, snap, env, var, PtrVary{vary}, count, out);
+}
+
+void eval_expr_span(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
+                    const Location* first, std::uint8_t count, float* out) {
+    // Over `count` lanes (loops of run-time length, vectorised all the same): a run is up to
+    // kSpanBatch long, and a short one must not pay for the full width.
+    eval_columns<false, kSpanBatch>(spec, e, snap, env, var, SpanVary{first}, count, out, true);
 }
 
 }  // namespace fleet::monitor

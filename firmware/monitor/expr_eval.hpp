@@ -26,4 +26,15 @@ constexpr std::uint8_t kExprBatch = kMaxSlots <= 255 ? 8 : 32;
 void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
                      const Location* const* vary, std::uint8_t count, float* out);
 
+/// Environments one eval_expr_span() call evaluates: its runs are consecutive locations, so
+/// wide builds take 128 at once (8 KB of columns on the host stack); the firmware keeps 8.
+constexpr std::uint8_t kSpanBatch = kMaxSlots <= 255 ? 8 : 128;
+
+/// eval_expr_batch with vary[j] = first + j: consecutive locations of one type (a static
+/// domain's members, a row of instances), count <= kSpanBatch. Bit-identical to
+/// eval_expr_batch; a leaf that is the right operand of the next operation is applied in the
+/// same pass (one column pass fewer).
+void eval_expr_span(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
+                    const Location* first, std::uint8_t count, float* out);
+
 }  // namespace fleet::monitor

@@ -22,6 +22,21 @@ void for_each_member_batch(const SlotMask& m, const SlotLayout& layout, const Sn
     if (k > 0) f(batch, k);
 }
 
+// Calls f(first, k) for runs of at most kSpanBatch consecutive slots of the whole layout
+// (a static domain), each run within one type: consecutive locations in the snapshot.
+template <typename F>
+void for_each_span(const SlotLayout& layout, const Snapshot& snap, F&& f) {
+    for (std::uint8_t k = 0; k < kTypeCount; ++k) {
+        const LocType t = static_cast<LocType>(k);
+        const AgentIndex c = layout.count(t);
+        const Location* const base = snap.of_type(t);
+        for (AgentIndex i = 0; i < c; i = static_cast<AgentIndex>(i + kSpanBatch)) {
+            const std::uint8_t n = static_cast<std::uint8_t>(c - i < kSpanBatch ? c - i : kSpanBatch);
+            f(base + i, n);
+        }
+    }
+}
+
 }  // namespace
 
 float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, const SpatialIndex& index) const {
@@ -43,11 +58,23 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
         }
         case NodeKind::Count: {
             const SlotLayout& layout = layouts_[n];
+            const Node& child = spec_->nodes[node.child[0]];
+            if (fast_ && child.kind == NodeKind::Pred && node.domain.is_static()) {
+                // Every slot in order: no mask, the members' locations read in place (phi3).
+                Cell* values = scratch_[n];
+                std::uint16_t count = 0;
+                for_each_span(layout, snap, [&](const Location* first, std::uint8_t k) {
+                    float v[kSpanBatch];
+                    eval_expr_span(*spec_, child.expr, snap, env, node.depth, first, k, v);
+                    for (std::uint8_t j = 0; j < k; ++j) values[count + j].f = v[j];
+                    count = static_cast<std::uint16_t>(count + k);
+                });
+                return count_robustness(static_cast<CountOp>(node.op), node.param, values, count);
+            }
             SlotMask members;
             domain_members(node.domain, layout, env, snap, index, members);
             Cell* values = scratch_[n];
             std::uint16_t count = 0;
-            const Node& child = spec_->nodes[node.child[0]];
             if (child.kind == NodeKind::Pred) {  // the common case: the members' predicate in batches
                 for_each_member_batch(members, layout, snap, [&](const Location* const* batch, std::uint8_t k) {
                     float v[kExprBatch];
@@ -65,6 +92,16 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
         }
         case NodeKind::Aggregate: {
             const SlotLayout& layout = layouts_[n];
+            if (fast_ && node.domain.is_static()) {
+                const float c = eval_expr(*spec_, node.expr2, snap, env);
+                AggregateAcc acc;
+                for_each_span(layout, snap, [&](const Location* first, std::uint8_t k) {
+                    float v[kSpanBatch];
+                    eval_expr_span(*spec_, node.expr, snap, env, node.depth, first, k, v);
+                    for (std::uint8_t j = 0; j < k; ++j) acc.add(v[j]);
+                });
+                return aggregate_robustness(static_cast<AggOp>(node.op), node.ge, acc, c);
+            }
             SlotMask members;
             domain_members(node.domain, layout, env, snap, index, members);
             const float c = eval_expr(*spec_, node.expr2, snap, env);  // outer environment

@@ -22,6 +22,9 @@ public:
         layouts_ = layouts;
         scratch_ = scratch;
     }
+    /// Test hook: false takes the general paths only (masks and pointer batches), which the
+    /// tests compare the fast ones against bit for bit.
+    void set_fast_paths(bool on) { fast_ = on; }
     /// rho of node `n` (no temporal operator below it) with variables env[0..depth).
     float eval(std::uint16_t n, LocRef* env, const Snapshot& snap, const SpatialIndex& index) const;
 
@@ -29,6 +32,7 @@ private:
     const CompiledSpec* spec_ = nullptr;
     const SlotLayout* layouts_ = nullptr;
     Cell* const* scratch_ = nullptr;
+    bool fast_ = true;
 };
 
 }  // namespace fleet::monitor

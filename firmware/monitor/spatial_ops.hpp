@@ -4,11 +4,64 @@
 #include <limits>
 
 #include "monitor/compiled_spec.hpp"
+#include "monitor/limits.hpp"
 #include "monitor/order_statistic.hpp"
 #include "monitor/sliding_window.hpp"
 #include "monitor/ticks.hpp"
 
 namespace fleet::monitor {
+
+/// min (kMax false) or max of values[0, n) as the sequential loop r = v < r ? v : r computes it;
+/// wide builds run it in vector lanes (no chain of dependent compares). Without NaN the
+/// extremum is unique but for the sign of a zero, so only a zero result, whose sign depends on
+/// the order, is taken again sequentially. nan: some value is NaN.
+template <bool kMax>
+inline float extremum(const Cell* values, std::uint16_t n, bool& nan) {
+    constexpr float kId = kMax ? kNegInf : kPosInf;
+    float r = kId;
+    unsigned bad = 0;
+    std::uint16_t i = 0;
+    if constexpr (kMaxSlots > 255) {
+        // Wide host builds: two vectors of four lanes (GCC vector extensions; the compare-select
+        // is minps/maxps). The firmware keeps the one loop (no SIMD on the Cortex-M4F).
+        typedef float V4 __attribute__((vector_size(16)));
+        typedef int I4 __attribute__((vector_size(16)));
+        V4 a0 = {kId, kId, kId, kId}, a1 = a0;
+        I4 b0 = {0, 0, 0, 0};
+        for (; i + 8u <= n; i = static_cast<std::uint16_t>(i + 8u)) {
+            V4 v0, v1;
+            __builtin_memcpy(&v0, values + i, sizeof v0);
+            __builtin_memcpy(&v1, values + i + 4, sizeof v1);
+            b0 |= (v0 != v0) | (v1 != v1);
+            if constexpr (kMax) {
+                a0 = v0 > a0 ? v0 : a0;
+                a1 = v1 > a1 ? v1 : a1;
+            } else {
+                a0 = v0 < a0 ? v0 : a0;
+                a1 = v1 < a1 ? v1 : a1;
+            }
+        }
+        for (int l = 0; l < 4; ++l) {
+            bad |= static_cast<unsigned>(b0[l] != 0);
+            r = kMax ? (a0[l] > r ? a0[l] : r) : (a0[l] < r ? a0[l] : r);
+            r = kMax ? (a1[l] > r ? a1[l] : r) : (a1[l] < r ? a1[l] : r);
+        }
+    }
+    for (; i < n; ++i) {
+        const float v = values[i].f;
+        bad |= static_cast<unsigned>(v != v);
+        r = kMax ? (v > r ? v : r) : (v < r ? v : r);
+    }
+    nan = bad != 0;
+    if (kMaxSlots > 255 && r == 0.0f && !nan) {  // lanes reorder: the sign of a zero is the first zero's
+        r = kId;
+        for (std::uint16_t j = 0; j < n; ++j) {
+            const float v = values[j].f;
+            r = kMax ? (v > r ? v : r) : (v < r ? v : r);
+        }
+    }
+    return r;
+}
 
 /// C^op over the child robustness of the n members (values reordered). Monotone in every
 /// value, so applying it to lower and to upper bounds gives bounds.
@@ -17,23 +70,13 @@ inline float count_robustness(CountOp op, float param, Cell* values, std::uint16
     // note it in the same pass (they run over every member each sample); the others check first.
     switch (op) {
         case CountOp::Min: {
-            float r = kPosInf;
             bool nan = false;
-            for (std::uint16_t i = 0; i < n; ++i) {
-                const float v = values[i].f;
-                nan = nan || v != v;
-                r = v < r ? v : r;
-            }
+            const float r = extremum<false>(values, n, nan);
             return nan ? std::numeric_limits<float>::quiet_NaN() : r;
         }
         case CountOp::Max: {
-            float r = kNegInf;
             bool nan = false;
-            for (std::uint16_t i = 0; i < n; ++i) {
-                const float v = values[i].f;
-                nan = nan || v != v;
-                r = v > r ? v : r;
-            }
+            const float r = extremum<true>(values, n, nan);
             return nan ? std::numeric_limits<float>::quiet_NaN() : r;
         }
         default: break;

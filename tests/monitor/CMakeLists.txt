@@ -21,7 +21,7 @@ target_link_libraries(fleet_monitor_testkit PUBLIC fleet_firmware fleet_monitor_
 target_compile_options(fleet_monitor_testkit PRIVATE -Wall -Wextra -Wshadow)
 target_compile_definitions(fleet_monitor_testkit PUBLIC FLEET_SPECS_DIR="${PROJECT_SOURCE_DIR}/specs")
 
-foreach(name parser semantics windows agreement missions verdicts allocation batch_eval)
+foreach(name parser semantics windows agreement missions verdicts allocation batch_eval fast_paths)
     fleet_add_cpputest(test_monitor_${name} LABEL monitor
         SOURCES test_${name}.cpp
         LIBS fleet_monitor_testkit)
@@ -45,6 +45,10 @@ fleet_add_cpputest(test_monitor_wide_population LABEL monitor
 # The batched paths once more in the wide build: 32-wide batches over full-width columns.
 fleet_add_cpputest(test_monitor_batch_eval_wide LABEL monitor
     SOURCES test_batch_eval.cpp
+    LIBS fleet_monitor_testkit_wide)
+# The fast paths against the general ones at the wide build's batch width and capacities.
+fleet_add_cpputest(test_monitor_fast_paths_wide LABEL monitor
+    SOURCES test_fast_paths.cpp
     LIBS fleet_monitor_testkit_wide)
 
 # tools/spec_table's C++ constant equals the run-time load (what the flash images embed).

@@ -38,11 +38,14 @@ void collect(void* ctx, std::uint8_t formula, std::uint32_t time, float rho) {
 
 }  // namespace
 
-EngineRun run_engine(const CompiledSpec& spec, const Trace& trace, EvalMode mode) {
+EngineRun run_engine(const CompiledSpec& spec, const Trace& trace, EvalMode mode, bool fast) {
     EngineRun run;
     run.stream.resize(spec.formula_count);
     run.bounds.resize(spec.formula_count);
+    run.members.resize(spec.formula_count);
     auto engine = std::make_unique<Engine>();
+    engine->set_fast_paths(fast);
+    std::vector<Interval> member_out(kMaxSlots);
     // Size the cells by asking: begin() with none reports what it needs.
     run.status = engine->begin(spec, population_of(trace), nullptr, 0, mode);
     std::vector<Cell> cells(engine->cells_required() + 1);
@@ -59,6 +62,11 @@ EngineRun run_engine(const CompiledSpec& spec, const Trace& trace, EvalMode mode
         for (std::uint8_t f = 0; f < spec.formula_count; ++f) {
             const FormulaReport& r = engine->report(f);
             if (r.pending) run.bounds[f].push_back(BoundRecord{engine->samples(), r.pending_time, r.bounds.lo, r.bounds.hi});
+            const MemberReport m = engine->members(f, member_out.data(), static_cast<SlotIndex>(kMaxSlots));
+            auto& rec = run.members[f];
+            rec.insert(rec.end(), {m.available ? 1.0f : 0.0f, m.exact ? 1.0f : 0.0f, static_cast<float>(m.time),
+                                   static_cast<float>(m.count)});
+            for (SlotIndex i = 0; m.available && i < m.count; ++i) rec.insert(rec.end(), {member_out[i].lo, member_out[i].hi});
         }
     }
     run.status = engine->finish();

@@ -31,10 +31,13 @@ struct EngineRun {
     std::vector<FormulaReport> reports;             ///< after finish()
     std::uint32_t cells = 0;
     std::uint32_t window_overflows = 0;
+    /// Per formula, after every step: members() as (available, exact, time, count, lo, hi...).
+    std::vector<std::vector<float>> members;
 };
 
-/// Loads nothing: runs a compiled spec over the trace, then finish().
-EngineRun run_engine(const CompiledSpec& spec, const Trace& trace, EvalMode mode);
+/// Loads nothing: runs a compiled spec over the trace, then finish(). fast = false: the
+/// engine's general paths only (Engine::set_fast_paths).
+EngineRun run_engine(const CompiledSpec& spec, const Trace& trace, EvalMode mode, bool fast = true);
 
 /// Compiles `text`; on failure returns false and the formatted error.
 bool compile(const std::string& text, float period_s, CompiledSpec& out, std::string& error);

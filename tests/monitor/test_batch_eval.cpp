@@ -83,6 +83,26 @@ TEST(BatchEval, ExpressionBatchEqualsScalarBitForBit) {
                     }
                     ++compared;
                 }
+                // A run of consecutive locations of one type (eval_expr_span, with its fused
+                // leaf operations) against the scalar evaluator too.
+                const LocRef at = random_ref(rng, pop);
+                const AgentIndex avail = static_cast<AgentIndex>(pop.count[static_cast<std::uint8_t>(at.type)] - at.index);
+                const std::uint8_t ns = static_cast<std::uint8_t>(1 + rng() % (avail < kSpanBatch ? avail : kSpanBatch));
+                float span[kSpanBatch];
+                eval_expr_span(*spec, e, *snap, env, var, &snap->at(at), ns, span);
+                for (std::uint8_t j = 0; j < ns; ++j) {
+                    LocRef scalar_env[kMaxBinderDepth];
+                    for (std::uint8_t d = 0; d < kMaxBinderDepth; ++d) scalar_env[d] = env[d];
+                    scalar_env[var] = LocRef{at.type, static_cast<AgentIndex>(at.index + j)};
+                    const float want = eval_expr(*spec, e, *snap, scalar_env);
+                    if (!same_bits(want, span[j])) {
+                        char msg[200];
+                        std::snprintf(msg, sizeof msg, "seed %u node %u var %u span j %u: scalar %.9g span %.9g\n", seed, i,
+                                      var, j, static_cast<double>(want), static_cast<double>(span[j]));
+                        FAIL((msg + text).c_str());
+                    }
+                    ++compared;
+                }
             }
         }
     }

@@ -1,0 +1,150 @@
+// The engine's fast paths (README §2.6) against its general paths (Engine::set_fast_paths
+// (false)) bit for bit: every final output, every online bound, every early verdict and every
+// members() report after every sample, on random formulas and traces and on fixed formulas of
+// the shapes the fast paths serve (static domains over one or several types, F/G under binders
+// in anchored mode), in both modes. Built over the firmware's and the wide build's capacities.
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "CppUTest/TestHarness.h"
+#include "generators.hpp"
+#include "harness.hpp"
+#include "monitor/spatial_ops.hpp"
+
+using namespace fleet::monitor;
+using namespace fleet::monitor::testing;
+
+namespace {
+
+bool same_bits(double a, double b) {
+    const float fa = static_cast<float>(a), fb = static_cast<float>(b);
+    return std::memcmp(&fa, &fb, sizeof fa) == 0;
+}
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void check_same(const EngineRun& fast, const EngineRun& general, const std::string& what) {
+    const char* w = what.c_str();
+    CHECK_TEXT(fast.status == general.status, w);
+    LONGS_EQUAL_TEXT(general.cells, fast.cells, w);
+    LONGS_EQUAL_TEXT(0, fast.window_overflows, w);
+    for (std::size_t f = 0; f < general.stream.size(); ++f) {
+        LONGS_EQUAL_TEXT(general.stream[f].size(), fast.stream[f].size(), w);
+        for (std::size_t j = 0; j < general.stream[f].size(); ++j)
+            CHECK_TEXT(same_bits(general.stream[f][j], fast.stream[f][j]), (what + " output " + std::to_string(j)).c_str());
+        LONGS_EQUAL_TEXT(general.bounds[f].size(), fast.bounds[f].size(), w);
+        for (std::size_t i = 0; i < general.bounds[f].size(); ++i) {
+            const BoundRecord& a = general.bounds[f][i];
+            const BoundRecord& b = fast.bounds[f][i];
+            CHECK_TEXT(a.after_samples == b.after_samples && a.time == b.time && same_bits(a.lo, b.lo) && same_bits(a.hi, b.hi),
+                       (what + " bound after " + std::to_string(a.after_samples)).c_str());
+        }
+        LONGS_EQUAL_TEXT(general.members[f].size(), fast.members[f].size(), w);
+        for (std::size_t i = 0; i < general.members[f].size(); ++i)
+            CHECK_TEXT(same_bits(general.members[f][i], fast.members[f][i]), (what + " members " + std::to_string(i)).c_str());
+        const FormulaReport& a = general.reports[f];
+        const FormulaReport& b = fast.reports[f];
+        CHECK_TEXT(a.verdict == b.verdict && a.decided_at == b.decided_at && a.rho0_final == b.rho0_final &&
+                       same_bits(a.rho0, b.rho0) && a.undefined == b.undefined && a.final_count == b.final_count,
+                   (what + " report").c_str());
+    }
+}
+
+// Counts large enough that a type's run spans several batches (8 on the firmware, 32 wide).
+constexpr int kBig = kMaxPerType >= 64 ? 70 : 20;
+
+}  // namespace
+
+TEST_GROUP(FastPaths){};
+
+TEST(FastPaths, EqualGeneralPathsBitForBit) {
+    const char* const fixed[] = {
+        "forall u in uav: F[0, 3] norm(u.x - u.cx, u.y - u.cy) <= 5",
+        "forall b in ugv: F[1, 4] norm(b.x - b.tx, b.y - b.ty) <= 4 and b.x >= 10",
+        "exists u in uav | ugv | target: G[0, 2] u.x - 0.5 * u.y >= 10",
+        "G[0, 4] forall b in ugv: forall o in obstacle: dist(b, o) >= o.r",
+        "F[1, 3] exists b in ugv | signal: min o in obstacle | uav: dist(b, o) - o.x <= 4",
+        "G[0, 3] forall s in signal: max a in uav | ugv: abs(a.x - s.x) >= 3 * s.sigma",
+        "F[0, 5] sum a in uav: a.x - a.y >= 2",
+        "G[0, 2] avg a in ugv | obstacle: min(a.x, a.y) <= 30",
+        "count_avg(0.5) a in uav: F[0, 3] a.x >= 20",
+        "atleast(3) u in uav | ugv: G[0, 2] exists v in signal: dist(u, v) <= 15",
+        "forall u in uav: G[2, 4] F[0, 1] u.x >= 12",
+        "forall u in uav: (F[0, 3] u.x >= 12) U[0, 2] (G[0, 1] u.y <= 30)",
+        "forall u in uav: exists b in ugv: F[0, 2] dist(u, b) <= 20",
+        "forall b in ugv: forall c in ugv except b: G[0, 3] dist(b, c) >= 1",
+        "F[0, 3] forall s in signal: min a in uav within [0, 25] of s: dist(s, a) <= 3 * s.sigma",
+        "not (forall u in uav: F[0, 2] u.x >= 30)",
+    };
+    const std::size_t nf = sizeof fixed / sizeof fixed[0];
+    int runs = 0;
+    for (std::uint32_t seed = 9101; seed <= 9300; ++seed) {
+        std::mt19937 rng(seed);
+        TraceShape ts;
+        ts.samples = 10;
+        ts.side_m = 60.0f;
+        ts.max_count = {{kBig, kBig, 12, kBig, 9}};
+        ts.allow_empty_types = seed % 5 == 0;
+        const Trace trace = random_trace(rng, ts);
+        FormulaShape fs;
+        fs.max_binders = 2;
+        fs.max_interval_ticks = 4;
+        fs.temporal_heavy = seed % 3 == 0;
+        std::string text;
+        if (seed % 2 == 0) {
+            text = "formula phi = " + std::string(fixed[(seed / 2) % nf]);
+        } else {
+            text = "formula phi = " + random_formula(rng, fs) + "\nformula psi = " + random_formula(rng, fs);
+        }
+        auto spec = std::make_unique<CompiledSpec>();
+        std::string err;
+        CHECK_TEXT(compile(text, 1.0f, *spec, err), (err + "\n" + text).c_str());
+        for (EvalMode mode : {EvalMode::Stream, EvalMode::Anchored}) {
+            const EngineRun fast = run_engine(*spec, trace, mode, true);
+            const EngineRun general = run_engine(*spec, trace, mode, false);
+            CHECK_TEXT(fast.status == EngineStatus::Ok, text.c_str());
+            check_same(fast, general,
+                       "seed " + std::to_string(seed) + (mode == EvalMode::Stream ? " stream\n" : " anchored\n") + text);
+            ++runs;
+        }
+    }
+    LONGS_EQUAL(400, runs);
+}
+
+// count_robustness's min and max (vector lanes in wide builds) against the sequential loop
+// r = v < r ? v : r, bit for bit: ties of +0 and -0 in any order, infinities, NaN, every length.
+TEST(FastPaths, ExtremumEqualsSequentialLoop) {
+    std::mt19937 rng(4242);
+    const float pool[] = {0.0f, -0.0f, 1.0f, -1.0f, 2.5f, -3.0f, kPosInf, kNegInf, 1e-38f, -7.0f};
+    long checked = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const std::uint16_t n = static_cast<std::uint16_t>(rng() % 70);
+        std::vector<Cell> v(n + 1u);
+        for (std::uint16_t i = 0; i < n; ++i) {
+            v[i].f = rng() % 4 == 0 ? std::uniform_real_distribution<float>(-5.0f, 5.0f)(rng) : pool[rng() % 10];
+        }
+        if (trial % 50 == 0 && n > 0) v[rng() % n].f = std::numeric_limits<float>::quiet_NaN();
+        for (CountOp op : {CountOp::Min, CountOp::Max}) {
+            float want = op == CountOp::Min ? kPosInf : kNegInf;
+            bool nan = false;
+            for (std::uint16_t i = 0; i < n; ++i) {
+                const float x = v[i].f;
+                nan = nan || x != x;
+                want = op == CountOp::Min ? (x < want ? x : want) : (x > want ? x : want);
+            }
+            std::vector<Cell> copy = v;
+            const float got = count_robustness(op, 0.0f, copy.data(), n);
+            if (nan) {
+                CHECK_TEXT(got != got, ("trial " + std::to_string(trial)).c_str());
+            } else {
+                CHECK_TEXT(same_bits(want, got), ("trial " + std::to_string(trial)).c_str());
+            }
+            ++checked;
+        }
+    }
+    LONGS_EQUAL(40000, checked);
+}
