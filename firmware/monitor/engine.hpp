@@ -129,6 +129,7 @@ public:
     void set_fast_paths(bool on) {
         fast_ = on;
         instant_.set_fast_paths(on);
+        index_.set_scans(on);
     }
 
     /// Cells the last begin() needed (also when it failed with CellsTooFew).

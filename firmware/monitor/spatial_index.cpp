@@ -224,7 +224,10 @@ void SpatialIndex::build(const Snapshot& snap, TypeMask types) {
     for (std::uint8_t k = 0; k < kTypeCount; ++k) {
         const LocType t = static_cast<LocType>(k);
         const bool wanted = ((static_cast<unsigned>(types) >> k) & 1u) != 0;
-        tree_[k].build(snap.of_type(t), wanted ? snap.count(t) : AgentIndex{0});
+        const bool scan = wanted && scans_ && snap.count(t) <= kScanMax;
+        scan_[k] = snap.of_type(t);
+        scan_n_[k] = scan ? snap.count(t) : AgentIndex{0};
+        if (!scan) tree_[k].build(snap.of_type(t), wanted ? snap.count(t) : AgentIndex{0});
     }
 }
 
@@ -237,6 +240,32 @@ void SpatialIndex::query(TypeMask types, const SlotLayout& layout, float cx, flo
         const std::uint8_t k = static_cast<std::uint8_t>(__builtin_ctz(bits));
         const LocType t = static_cast<LocType>(k);
         if (layout.count(t) == 0) continue;
+        if (scan_n_[k] > 0) {
+            // Every point in index order, the same membership test (README §1.4): the same set.
+            const Location* const p = scan_[k];
+            const AgentIndex n = scan_n_[k];
+            const std::uint32_t off = layout.offset(t);
+            for (AgentIndex i0 = 0; i0 < n; i0 = static_cast<AgentIndex>(i0 + 32u)) {
+                const std::uint32_t left = static_cast<std::uint32_t>(n - i0);
+                const std::uint32_t m = left < 32u ? left : 32u;
+                std::uint32_t hit = 0;
+                for (std::uint32_t i = 0; i < m; ++i) {  // in_annulus without its branch
+                    const Location& l = p[i0 + i];
+                    const float dx = l.x_m - cx;
+                    const float dy = l.y_m - cy;
+                    const float d = dx * dx + dy * dy;
+                    hit |= static_cast<std::uint32_t>((d >= d1_sq) & (d <= d2_sq)) << i;
+                }
+                const std::uint32_t at = off + i0;
+                if (!out.listed) {  // the word(s) at once
+                    out.word[at >> 5] |= hit << (at & 31u);
+                    if ((at & 31u) != 0 && (hit >> (32u - (at & 31u))) != 0) out.word[(at >> 5) + 1] |= hit >> (32u - (at & 31u));
+                    continue;
+                }
+                for (; hit != 0; hit &= hit - 1u) out.set(at + static_cast<std::uint32_t>(__builtin_ctz(hit)));
+            }
+            continue;
+        }
         tree_[k].query(cx, cy, d1_sq, d2_sq, layout.offset(t), out);
     }
 }

@@ -117,13 +117,25 @@ private:
 /// One tree per type, rebuilt by build() every sample.
 class SpatialIndex {
 public:
-    /// Rebuilds the trees of the types in `types` (the others are left empty).
+    /// Types of at most this many locations are not indexed but scanned in place by query():
+    /// in wide host builds a scan of 64 points (one branch-free compare each) costs less than
+    /// repairing a tree and walking it (bench_monitor phi1 at 100 agents: 50 UAVs, 8 queries).
+    /// The firmware keeps its trees (its budgets were measured with them).
+    static constexpr AgentIndex kScanMax = kMaxSlots > 255 ? 64 : 0;
+
+    /// Rebuilds the trees of the types in `types` (the others are left empty). The snapshot
+    /// must outlive the queries that follow (a scanned type reads its locations in place).
     void build(const Snapshot& snap, TypeMask types = kAllTypes);
     /// Members of the annulus among the types in `layout`, as slots of `layout`, OR-ed into out.
     void query(TypeMask types, const SlotLayout& layout, float cx, float cy, float d1_m, float d2_m, SlotMask& out) const;
+    /// Test hook: false indexes every type (no scans), as the general path.
+    void set_scans(bool on) { scans_ = on; }
 
 private:
     KdTree tree_[kTypeCount];
+    const Location* scan_[kTypeCount] = {};  ///< a scanned type's locations (scan_n_ > 0)
+    AgentIndex scan_n_[kTypeCount] = {};
+    bool scans_ = true;
 };
 
 }  // namespace fleet::monitor
