@@ -381,14 +381,20 @@ void Engine::run_sample_rows(const Stream& s, const Snapshot& snap, const RingRo
                     float v[kSpanBatch];
                     eval_expr_span(*spec_, e, snap, env, inner, base + i, n, v);
                     bool nan = false;
-                    for (std::uint8_t j = 0; j < n; ++j) nan |= v[j] != v[j];
+                    if (out.stride == 1) {  // copied and checked in one pass
+                        Cell* const dst = out.base + at + i;
+                        for (std::uint8_t j = 0; j < n; ++j) {
+                            dst[j].f = v[j];
+                            nan |= v[j] != v[j];
+                        }
+                    } else {
+                        for (std::uint8_t j = 0; j < n; ++j) {
+                            out[at + i + j] = v[j];
+                            nan |= v[j] != v[j];
+                        }
+                    }
                     if (nan) {
                         for (std::uint8_t j = 0; j < n; ++j) out[at + i + j] = checked(s, v[j]);
-                    } else if (out.stride == 1) {
-                        Cell* const dst = out.base + at + i;
-                        for (std::uint8_t j = 0; j < n; ++j) dst[j].f = v[j];
-                    } else {
-                        for (std::uint8_t j = 0; j < n; ++j) out[at + i + j] = v[j];
                     }
                 }
             }

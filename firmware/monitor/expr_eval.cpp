@@ -167,12 +167,28 @@ template <bool kFullWidth, std::uint8_t kWidth, typename Vary>
             case ExprCode::Dist: {
                 const Location& fa = snap.at(env[op->var]);
                 const Location& fb = snap.at(env[op->var2]);
-                for (std::uint8_t j = 0; j < count; ++j) {
-                    const Location& la = op->var == var ? vary[j] : fa;
-                    const Location& lb = op->var2 == var ? vary[j] : fb;
-                    const float dx = la.x_m - lb.x_m;
-                    const float dy = la.y_m - lb.y_m;
-                    col[top][j] = std::sqrt(dx * dx + dy * dy);
+                float* const c = col[top];
+                // Which end varies is decided once per batch, not per lane (phi1, phi3: one end).
+                if (op->var == var && op->var2 != var) {
+                    for (std::uint8_t j = 0; j < count; ++j) {
+                        const float dx = vary[j].x_m - fb.x_m;
+                        const float dy = vary[j].y_m - fb.y_m;
+                        c[j] = std::sqrt(dx * dx + dy * dy);
+                    }
+                } else if (op->var != var && op->var2 == var) {
+                    for (std::uint8_t j = 0; j < count; ++j) {
+                        const float dx = fa.x_m - vary[j].x_m;
+                        const float dy = fa.y_m - vary[j].y_m;
+                        c[j] = std::sqrt(dx * dx + dy * dy);
+                    }
+                } else {
+                    for (std::uint8_t j = 0; j < count; ++j) {
+                        const Location& la = op->var == var ? vary[j] : fa;
+                        const Location& lb = op->var2 == var ? vary[j] : fb;
+                        const float dx = la.x_m - lb.x_m;
+                        const float dy = la.y_m - lb.y_m;
+                        c[j] = std::sqrt(dx * dx + dy * dy);
+                    }
                 }
                 fill(0.0f, static_cast<std::uint8_t>(n - count), col[top] + count);
                 ++top;
@@ -242,23 +258,23 @@ template <bool kFullWidth, std::uint8_t kWidth, typename Vary>
 
 template <typename Vary>
 void eval_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
-                const Vary& vary, std::uint8_t count, float* out) {
+                const Vary& vary, std::uint8_t count, float* out, bool fuse) {
     // Full width only for wide builds' long batches: a domain of 3 members must not cost 32
     // lanes, and the firmware's batches of 8 are short anyway.
     if constexpr (kExprBatch > 8) {
         if (count > 8) {
-            eval_columns<true, kExprBatch>(spec, e, snap, env, var, vary, count, out, false);
+            eval_columns<true, kExprBatch>(spec, e, snap, env, var, vary, count, out, fuse);
             return;
         }
     }
-    eval_columns<false, kExprBatch>(spec, e, snap, env, var, vary, count, out, false);
+    eval_columns<false, kExprBatch>(spec, e, snap, env, var, vary, count, out, fuse);
 }
 
 }  // namespace
 
 void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
-                     const Location* const* vary, std::uint8_t count, float* out) {
-    eval_batch(spec, e, snap, env, var, PtrVary{vary}, count, out);
+                     const Location* const* vary, std::uint8_t count, float* out, bool fuse) {
+    eval_batch(spec, e, snap, env, var, PtrVary{vary}, count, out, fuse);
 }
 
 void eval_expr_span(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,

@@ -23,8 +23,10 @@ constexpr std::uint8_t kExprBatch = kMaxSlots <= 255 ? 8 : 32;
 /// operation runs over the whole batch in one loop, so the interpreter's dispatch is paid once
 /// per operation and batch instead of once per environment. The same float operations in the
 /// same order as eval_expr: the results are bit-identical.
+/// fuse: a leaf that is the right operand of the next operation is applied in the same pass
+/// (one column pass fewer; the same operations per lane, so the same bits).
 void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
-                     const Location* const* vary, std::uint8_t count, float* out);
+                     const Location* const* vary, std::uint8_t count, float* out, bool fuse = false);
 
 /// Environments one eval_expr_span() call evaluates: its runs are consecutive locations, so
 /// wide builds take 128 at once (8 KB of columns on the host stack); the firmware keeps 8.

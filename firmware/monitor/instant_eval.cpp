@@ -78,7 +78,7 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
             if (child.kind == NodeKind::Pred) {  // the common case: the members' predicate in batches
                 for_each_member_batch(members, layout, snap, [&](const Location* const* batch, std::uint8_t k) {
                     float v[kExprBatch];
-                    eval_expr_batch(*spec_, child.expr, snap, env, node.depth, batch, k, v);
+                    eval_expr_batch(*spec_, child.expr, snap, env, node.depth, batch, k, v, fast_);
                     for (std::uint8_t j = 0; j < k; ++j) values[count + j].f = v[j];
                     count = static_cast<std::uint16_t>(count + k);
                 });
@@ -108,7 +108,7 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
             AggregateAcc acc;
             for_each_member_batch(members, layout, snap, [&](const Location* const* batch, std::uint8_t k) {
                 float v[kExprBatch];
-                eval_expr_batch(*spec_, node.expr, snap, env, node.depth, batch, k, v);
+                eval_expr_batch(*spec_, node.expr, snap, env, node.depth, batch, k, v, fast_);
                 for (std::uint8_t j = 0; j < k; ++j) acc.add(v[j]);  // in slot order: the sum is deterministic
             });
             return aggregate_robustness(static_cast<AggOp>(node.op), node.ge, acc, c);

@@ -41,10 +41,15 @@ inline float extremum(const Cell* values, std::uint16_t n, bool& nan) {
                 a1 = v1 < a1 ? v1 : a1;
             }
         }
+        // Lanes combined in any order: the value is the same but for a zero's sign (below).
+        if constexpr (kMax) {
+            a0 = a1 > a0 ? a1 : a0;
+        } else {
+            a0 = a1 < a0 ? a1 : a0;
+        }
         for (int l = 0; l < 4; ++l) {
             bad |= static_cast<unsigned>(b0[l] != 0);
             r = kMax ? (a0[l] > r ? a0[l] : r) : (a0[l] < r ? a0[l] : r);
-            r = kMax ? (a1[l] > r ? a1[l] : r) : (a1[l] < r ? a1[l] : r);
         }
     }
     for (; i < n; ++i) {

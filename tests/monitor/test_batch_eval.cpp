@@ -70,6 +70,9 @@ TEST(BatchEval, ExpressionBatchEqualsScalarBitForBit) {
                 }
                 float got[kExprBatch];
                 eval_expr_batch(*spec, e, *snap, env, var, vary, n, got);
+                float fused[kExprBatch];  // the leaf operations fused: the same bits
+                eval_expr_batch(*spec, e, *snap, env, var, vary, n, fused, true);
+                for (std::uint8_t j = 0; j < n; ++j) CHECK_TEXT(same_bits(got[j], fused[j]), text.c_str());
                 for (std::uint8_t j = 0; j < n; ++j) {
                     LocRef scalar_env[kMaxBinderDepth];
                     for (std::uint8_t d = 0; d < kMaxBinderDepth; ++d) scalar_env[d] = env[d];
