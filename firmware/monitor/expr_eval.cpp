@@ -277,6 +277,9 @@ void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
     eval_batch(spec, e, snap, env, var, PtrVary{vary}, count, out, fuse);
 }
 
+// GCC turns the result column's copy into out into a memcpy, expanded on x86-64 as rep movsq
+// (a tenth of phi3 at 100 agents, 8 lanes per call); a plain loop is cheaper for such runs.
+[[gnu::optimize("no-tree-loop-distribute-patterns")]]
 void eval_expr_span(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
                     const Location* first, std::uint8_t count, float* out) {
     // Over `count` lanes (loops of run-time length, vectorised all the same): a run is up to
