@@ -37,6 +37,59 @@ void for_each_span(const SlotLayout& layout, const Snapshot& snap, F&& f) {
     }
 }
 
+// A domain whose members are cheaper to find among all candidates, each run evaluated in
+// place, than through a mask: no distance condition (only `except`), or every type of the
+// layout small enough that the index scans it anyway (SpatialIndex::kScanMax).
+bool scannable(const Domain& d, const SlotLayout& layout) {
+    if (d.centre == CentreKind::None) return true;
+    for (std::uint8_t k = 0; k < kTypeCount; ++k) {
+        if (layout.count(static_cast<LocType>(k)) > SpatialIndex::kScanMax) return false;
+    }
+    return true;
+}
+
+// Calls emit(v) with the value of expression e for every member of Z_D (README §1.4) in slot
+// order: each run of candidates is evaluated in place (eval_expr_span) and its members kept,
+// by the same membership rule as domain_members (in_annulus with d1^2, d2^2; `except` removed).
+// A non-member's value is computed and dropped: expressions have no side effects.
+template <typename F>
+void for_each_member_value(const CompiledSpec& spec, ExprRef e, const Domain& d, std::uint8_t var,
+                           const SlotLayout& layout, const LocRef* env, const Snapshot& snap, F&& emit) {
+    const bool centred = d.centre != CentreKind::None;
+    float cx = d.px_m;
+    float cy = d.py_m;
+    if (d.centre == CentreKind::Var) {
+        const Location& c = snap.at(env[d.centre_var]);
+        cx = c.x_m;
+        cy = c.y_m;
+    }
+    const float d1_sq = d.d1_m * d.d1_m;
+    const float d2_sq = d.d2_m * d.d2_m;
+    const int except = d.except_var != kNoVar ? layout.slot_of(env[d.except_var]) : -1;
+    for (std::uint8_t k = 0; k < kTypeCount; ++k) {
+        const LocType t = static_cast<LocType>(k);
+        const AgentIndex c = layout.count(t);
+        const Location* const base = snap.of_type(t);
+        const int offset = layout.offset(t);
+        for (AgentIndex i = 0; i < c; i = static_cast<AgentIndex>(i + kSpanBatch)) {
+            const std::uint8_t n = static_cast<std::uint8_t>(c - i < kSpanBatch ? c - i : kSpanBatch);
+            bool member[kSpanBatch];
+            bool any = false;
+            for (std::uint8_t j = 0; j < n; ++j) {
+                const Location& l = base[i + j];
+                member[j] = (!centred || in_annulus(l.x_m, l.y_m, cx, cy, d1_sq, d2_sq)) && offset + i + j != except;
+                any = any || member[j];
+            }
+            if (!any) continue;  // no member in this run: nothing to evaluate (phi3_near's usual UGV)
+            float v[kSpanBatch];
+            eval_expr_span(spec, e, snap, env, var, base + i, n, v);
+            for (std::uint8_t j = 0; j < n; ++j) {
+                if (member[j]) emit(v[j]);
+            }
+        }
+    }
+}
+
 }  // namespace
 
 float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, const SpatialIndex& index) const {
@@ -71,6 +124,13 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
                 });
                 return count_robustness(static_cast<CountOp>(node.op), node.param, values, count);
             }
+            if (fast_ && child.kind == NodeKind::Pred && scannable(node.domain, layout)) {
+                Cell* values = scratch_[n];
+                std::uint16_t count = 0;
+                for_each_member_value(*spec_, child.expr, node.domain, node.depth, layout, env, snap,
+                                      [&](float v) { values[count++].f = v; });
+                return count_robustness(static_cast<CountOp>(node.op), node.param, values, count);
+            }
             SlotMask members;
             domain_members(node.domain, layout, env, snap, index, members);
             Cell* values = scratch_[n];
@@ -100,6 +160,13 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
                     eval_expr_span(*spec_, node.expr, snap, env, node.depth, first, k, v);
                     for (std::uint8_t j = 0; j < k; ++j) acc.add(v[j]);
                 });
+                return aggregate_robustness(static_cast<AggOp>(node.op), node.ge, acc, c);
+            }
+            if (fast_ && scannable(node.domain, layout)) {
+                const float c = eval_expr(*spec_, node.expr2, snap, env);
+                AggregateAcc acc;
+                for_each_member_value(*spec_, node.expr, node.domain, node.depth, layout, env, snap,
+                                      [&](float v) { acc.add(v); });
                 return aggregate_robustness(static_cast<AggOp>(node.op), node.ge, acc, c);
             }
             SlotMask members;

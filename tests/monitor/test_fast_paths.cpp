@@ -79,6 +79,11 @@ TEST(FastPaths, EqualGeneralPathsBitForBit) {
         "forall b in ugv: forall c in ugv except b: G[0, 3] dist(b, c) >= 1",
         "F[0, 3] forall s in signal: min a in uav within [0, 25] of s: dist(s, a) <= 3 * s.sigma",
         "not (forall u in uav: F[0, 2] u.x >= 30)",
+        "G[0, 3] forall b in ugv: forall o in obstacle | signal within [0, 12] of b: dist(b, o) >= o.x - 20",
+        "G[0, 2] forall b in ugv: exists c in ugv | uav within [2, 15] of b except b: dist(b, c) <= 10",
+        "F[0, 2] forall s in signal: avg a in uav | ugv within [0, 20] of (30, 30): a.x - s.x >= 1",
+        "G[0, 3] forall i in ugv: forall j in ugv except i: dist(i, j) >= 1",
+        "F[0, 2] exists s in signal: sum a in uav | signal within [5, 30] of s except s: a.y >= 3",
     };
     const std::size_t nf = sizeof fixed / sizeof fixed[0];
     int runs = 0;
@@ -112,7 +117,7 @@ TEST(FastPaths, EqualGeneralPathsBitForBit) {
             ++runs;
         }
     }
-    LONGS_EQUAL(400, runs);
+    LONGS_EQUAL(400, runs);  // 200 seeds x 2 modes
 }
 
 // count_robustness's min and max (vector lanes in wide builds) against the sequential loop
