@@ -125,7 +125,7 @@ public:
     LocRef member_location(std::uint8_t f, SlotIndex s) const;
 
     /// Test hook, before begin(): false plans and evaluates with the general mechanisms only
-    /// (README §2.6), which the tests compare the fast paths against bit for bit.
+    /// (README §2.8), which the tests compare the fast paths against bit for bit.
     void set_fast_paths(bool on) {
         fast_ = on;
         instant_.set_fast_paths(on);
@@ -153,6 +153,9 @@ private:
         std::uint16_t ast = 0;                 ///< compiled node
         std::uint16_t child[2] = {0, 0};       ///< stream nodes
         std::uint8_t depth = 0;                ///< binders in its context
+        /// F/G asked for one output only (need 0, anchored): the state is one running sup/inf
+        /// per instance, contiguous (cell state_off + inst), not a deque (README §2.8).
+        bool running = false;
         std::uint16_t binder[kMaxBinderDepth] = {};  ///< compiled Count nodes of the context, outermost first
         std::uint32_t delay = 0;               ///< d = H(ast)
         std::uint32_t first = 0;               ///< first output time any reader needs (earlier ones are not evaluated)
@@ -169,9 +172,6 @@ private:
         std::uint32_t aux_off = 0;             ///< Count: lower/upper bound scratch (2 x slots)
         std::uint32_t next_out = 0;            ///< outputs produced (times 0..next_out-1)
         std::uint32_t next_in = 0;             ///< F/G/U: aligned inputs consumed
-        /// F/G asked for one output only (need 0, anchored): the state is one running sup/inf
-        /// per instance, contiguous (cell state_off + inst), not a deque (README §2.6).
-        bool running = false;
     };
 
     // planning

@@ -21,9 +21,10 @@ inline float extremum(const Cell* values, std::uint16_t n, bool& nan) {
     float r = kId;
     unsigned bad = 0;
     std::uint16_t i = 0;
-    if constexpr (kMaxSlots > 255) {
+    if (kMaxSlots > 255 && n >= 8u) {
         // Wide host builds: two vectors of four lanes (GCC vector extensions; the compare-select
-        // is minps/maxps). The firmware keeps the one loop (no SIMD on the Cortex-M4F).
+        // is minps/maxps). The firmware keeps the one loop (no SIMD on the Cortex-M4F), and so
+        // do a few values (a near domain's 0 or 1 members: no vector set-up to pay).
         typedef float V4 __attribute__((vector_size(16)));
         typedef int I4 __attribute__((vector_size(16)));
         V4 a0 = {kId, kId, kId, kId}, a1 = a0;
@@ -58,7 +59,7 @@ inline float extremum(const Cell* values, std::uint16_t n, bool& nan) {
         r = kMax ? (v > r ? v : r) : (v < r ? v : r);
     }
     nan = bad != 0;
-    if (kMaxSlots > 255 && r == 0.0f && !nan) {  // lanes reorder: the sign of a zero is the first zero's
+    if (kMaxSlots > 255 && n >= 8u && r == 0.0f && !nan) {  // lanes reorder: the sign of a zero is the first zero's
         r = kId;
         for (std::uint16_t j = 0; j < n; ++j) {
             const float v = values[j].f;

@@ -1,4 +1,4 @@
-// The engine's fast paths (README §2.6) against its general paths (Engine::set_fast_paths
+// The engine's fast paths (README §2.8) against its general paths (Engine::set_fast_paths
 // (false)) bit for bit: every final output, every online bound, every early verdict and every
 // members() report after every sample, on random formulas and traces and on fixed formulas of
 // the shapes the fast paths serve (static domains over one or several types, F/G under binders
