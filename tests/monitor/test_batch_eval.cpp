@@ -70,6 +70,9 @@ TEST(BatchEval, ExpressionBatchEqualsScalarBitForBit) {
                 }
                 float got[kExprBatch];
                 eval_expr_batch(*spec, e, *snap, env, var, vary, n, got);
+                float fused[kExprBatch];  // the leaf operations fused: the same bits
+                eval_expr_batch(*spec, e, *snap, env, var, vary, n, fused, true);
+                for (std::uint8_t j = 0; j < n; ++j) CHECK_TEXT(same_bits(got[j], fused[j]), text.c_str());
                 for (std::uint8_t j = 0; j < n; ++j) {
                     LocRef scalar_env[kMaxBinderDepth];
                     for (std::uint8_t d = 0; d < kMaxBinderDepth; ++d) scalar_env[d] = env[d];
@@ -79,6 +82,26 @@ TEST(BatchEval, ExpressionBatchEqualsScalarBitForBit) {
                         char msg[200];
                         std::snprintf(msg, sizeof msg, "seed %u node %u var %u j %u: scalar %.9g batch %.9g\n", seed, i, var,
                                       j, static_cast<double>(want), static_cast<double>(got[j]));
+                        FAIL((msg + text).c_str());
+                    }
+                    ++compared;
+                }
+                // A run of consecutive locations of one type (eval_expr_span, with its fused
+                // leaf operations) against the scalar evaluator too.
+                const LocRef at = random_ref(rng, pop);
+                const AgentIndex avail = static_cast<AgentIndex>(pop.count[static_cast<std::uint8_t>(at.type)] - at.index);
+                const std::uint8_t ns = static_cast<std::uint8_t>(1 + rng() % (avail < kSpanBatch ? avail : kSpanBatch));
+                float span[kSpanBatch];
+                eval_expr_span(*spec, e, *snap, env, var, &snap->at(at), ns, span);
+                for (std::uint8_t j = 0; j < ns; ++j) {
+                    LocRef scalar_env[kMaxBinderDepth];
+                    for (std::uint8_t d = 0; d < kMaxBinderDepth; ++d) scalar_env[d] = env[d];
+                    scalar_env[var] = LocRef{at.type, static_cast<AgentIndex>(at.index + j)};
+                    const float want = eval_expr(*spec, e, *snap, scalar_env);
+                    if (!same_bits(want, span[j])) {
+                        char msg[200];
+                        std::snprintf(msg, sizeof msg, "seed %u node %u var %u span j %u: scalar %.9g span %.9g\n", seed, i,
+                                      var, j, static_cast<double>(want), static_cast<double>(span[j]));
                         FAIL((msg + text).c_str());
                     }
                     ++compared;
