@@ -277,6 +277,106 @@ void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
     eval_batch(spec, e, snap, env, var, PtrVary{vary}, count, out, fuse);
 }
 
+void eval_expr_pairs(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var_a,
+                     const Location* const* a, std::uint8_t var_b, const Location* const* b, std::uint8_t count,
+                     float* out) {
+    float col[kMaxExprStack][kExprBatch];
+    std::uint8_t top = 0;
+    // The lanes' locations of variable v: a or b, else null and the one location of env.
+    const auto lanes = [&](std::uint8_t v, const Location*& fixed) -> const Location* const* {
+        if (v == var_a) return a;
+        if (v == var_b) return b;
+        fixed = &snap.at(env[v]);
+        return nullptr;
+    };
+    const ExprOp* op = spec.ops + e.begin;
+    const ExprOp* const end = op + e.len;
+    for (; op != end; ++op) {
+        if (top > 0 && (op->code == ExprCode::Const || op->code == ExprCode::Attr) && op + 1 != end && binary(op[1].code)) {
+            // A leaf as the right operand of the next operation, applied in the same pass.
+            float* const x = col[top - 1];
+            const Location* fixed = nullptr;
+            const Location* const* p = op->code == ExprCode::Attr ? lanes(op->var, fixed) : nullptr;
+            if (p != nullptr) {
+                float Location::*const m = member_of(op->attr);
+                apply(op[1].code, x, count, [&](std::uint8_t j) { return p[j]->*m; });
+            } else {
+                const float c = op->code == ExprCode::Const ? op->value : attribute(*fixed, op->attr);
+                apply(op[1].code, x, count, [c](std::uint8_t) { return c; });
+            }
+            ++op;
+            continue;
+        }
+        switch (op->code) {
+            case ExprCode::Const: fill(op->value, count, col[top++]); break;
+            case ExprCode::Attr: {
+                const Location* fixed = nullptr;
+                const Location* const* p = lanes(op->var, fixed);
+                if (p != nullptr) {
+                    gather(PtrVary{p}, op->attr, count, col[top]);
+                } else {
+                    fill(attribute(*fixed, op->attr), count, col[top]);
+                }
+                ++top;
+                break;
+            }
+            case ExprCode::Dist: {
+                const Location* fa = nullptr;
+                const Location* fb = nullptr;
+                const Location* const* pa = lanes(op->var, fa);
+                const Location* const* pb = lanes(op->var2, fb);
+                float* const c = col[top++];
+                // The squares gathered lane by lane, the roots then in one loop (vector roots on
+                // the host: the same correctly rounded sqrt per lane).
+                if (pa != nullptr && pb != nullptr) {
+                    for (std::uint8_t j = 0; j < count; ++j) {
+                        const float dx = pa[j]->x_m - pb[j]->x_m;
+                        const float dy = pa[j]->y_m - pb[j]->y_m;
+                        c[j] = dx * dx + dy * dy;
+                    }
+                } else {
+                    for (std::uint8_t j = 0; j < count; ++j) {
+                        const Location& la = pa != nullptr ? *pa[j] : *fa;
+                        const Location& lb = pb != nullptr ? *pb[j] : *fb;
+                        const float dx = la.x_m - lb.x_m;
+                        const float dy = la.y_m - lb.y_m;
+                        c[j] = dx * dx + dy * dy;
+                    }
+                }
+                for (std::uint8_t j = 0; j < count; ++j) c[j] = std::sqrt(c[j]);
+                break;
+            }
+            case ExprCode::Neg: {
+                float* const x = col[top - 1];
+                for (std::uint8_t j = 0; j < count; ++j) x[j] = -x[j];
+                break;
+            }
+            case ExprCode::Abs: {
+                float* const x = col[top - 1];
+                for (std::uint8_t j = 0; j < count; ++j) x[j] = std::fabs(x[j]);
+                break;
+            }
+            case ExprCode::Add:
+            case ExprCode::Sub:
+            case ExprCode::Mul:
+            case ExprCode::Min:
+            case ExprCode::Max:
+            case ExprCode::Norm: {
+                const float* const y = col[top - 1];
+                apply(op->code, col[top - 2], count, [y](std::uint8_t j) { return y[j]; });
+                --top;
+                break;
+            }
+        }
+    }
+    if (top == 0) {
+        fill(0.0f, count, out);
+        return;
+    }
+    const float* const r = col[top - 1];
+    for (std::uint8_t j = 0; j < count; ++j) out[j] = r[j];
+}
+
 // GCC turns the result column's copy into out into a memcpy, expanded on x86-64 as rep movsq
 // (a tenth of phi3 at 100 agents, 8 lanes per call); a plain loop is cheaper for such runs.
 [[gnu::optimize("no-tree-loop-distribute-patterns")]]

@@ -28,6 +28,13 @@ constexpr std::uint8_t kExprBatch = kMaxSlots <= 255 ? 8 : 32;
 void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
                      const Location* const* vary, std::uint8_t count, float* out, bool fuse = false);
 
+/// eval_expr_batch with two variables varying: var_a bound to *a[j] and var_b to *b[j] in lane
+/// j (count <= kExprBatch): the (centre, member) pairs of a moving domain, several centres per
+/// call (README §2.8). The same float operations as eval_expr: bit-identical.
+void eval_expr_pairs(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var_a,
+                     const Location* const* a, std::uint8_t var_b, const Location* const* b, std::uint8_t count,
+                     float* out);
+
 /// Environments one eval_expr_span() call evaluates: its runs are consecutive locations, so
 /// wide builds take 128 at once (8 KB of columns on the host stack); the firmware keeps 8.
 constexpr std::uint8_t kSpanBatch = kMaxSlots <= 255 ? 8 : 128;

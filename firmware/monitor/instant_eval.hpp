@@ -29,6 +29,10 @@ public:
     float eval(std::uint16_t n, LocRef* env, const Snapshot& snap, const SpatialIndex& index) const;
 
 private:
+    /// A static C^op over a scanned moving domain, all (centre, member) pairs in one pass
+    /// (README §2.8); false: a member's value was NaN, the general paths decide.
+    bool eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap, float& out) const;
+
     const CompiledSpec* spec_ = nullptr;
     const SlotLayout* layouts_ = nullptr;
     Cell* const* scratch_ = nullptr;

@@ -84,6 +84,16 @@ TEST(FastPaths, EqualGeneralPathsBitForBit) {
         "F[0, 2] forall s in signal: avg a in uav | ugv within [0, 20] of (30, 30): a.x - s.x >= 1",
         "G[0, 3] forall i in ugv: forall j in ugv except i: dist(i, j) >= 1",
         "F[0, 2] exists s in signal: sum a in uav | signal within [5, 30] of s except s: a.y >= 3",
+        // (centre, member) pairs of scanned types in one pass (README §2.8): except, several
+        // types, every aggregate, min/max counts, a fixed or an outer centre, NaN members.
+        "G[0, 3] forall b in ugv: forall c in ugv within [0, 15] of b except b: dist(b, c) >= 2",
+        "F[0, 2] forall s in signal: sum a in uav | obstacle within [0, 30] of s: dist(s, a) - a.x >= -40",
+        "G[0, 2] count_avg(0.5) b in ugv: max o in obstacle within [1, 20] of b: o.r - dist(o, b) <= 2",
+        "F[0, 2] exists b in ugv | target: exists o in obstacle | signal within [0, 25] of b: dist(b, o) <= 8 + 0.1 * b.y",
+        "G[0, 2] forall b in ugv: avg o in obstacle within [0, 30] of (20, 20): dist(b, o) - b.x >= -50",
+        "F[0, 2] forall u in uav: forall s in signal: min o in obstacle within [0, 30] of u: dist(s, o) >= 1",
+        "G[0, 2] forall b in ugv: min o in obstacle within [0, 30] of b: dist(b, o) + inf - inf >= 1",
+        "G[0, 2] atleast(2) b in ugv: exists o in obstacle within [0, 12] of b except b: dist(b, o) >= o.r",
     };
     const std::size_t nf = sizeof fixed / sizeof fixed[0];
     int runs = 0;
