@@ -279,7 +279,7 @@ void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
 
 void eval_expr_pairs(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var_a,
                      const Location* const* a, std::uint8_t var_b, const Location* const* b, std::uint8_t count,
-                     float* out) {
+                     float* out, std::uint8_t dist_var, const float* dist_sq) {
     float col[kMaxExprStack][kExprBatch];
     std::uint8_t top = 0;
     // The lanes' locations of variable v: a or b, else null and the one location of env.
@@ -326,6 +326,10 @@ void eval_expr_pairs(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
                 const Location* const* pa = lanes(op->var, fa);
                 const Location* const* pb = lanes(op->var2, fb);
                 float* const c = col[top++];
+                if ((op->var == dist_var && op->var2 == var_b) || (op->var == var_b && op->var2 == dist_var)) {
+                    for (std::uint8_t j = 0; j < count; ++j) c[j] = std::sqrt(dist_sq[j]);
+                    break;
+                }
                 // The squares gathered lane by lane, the roots then in one loop (vector roots on
                 // the host: the same correctly rounded sqrt per lane).
                 if (pa != nullptr && pb != nullptr) {

@@ -30,10 +30,12 @@ void eval_expr_batch(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
 
 /// eval_expr_batch with two variables varying: var_a bound to *a[j] and var_b to *b[j] in lane
 /// j (count <= kExprBatch): the (centre, member) pairs of a moving domain, several centres per
-/// call (README §2.8). The same float operations as eval_expr: bit-identical.
+/// call (README §2.8). The same float operations as eval_expr: bit-identical. dist(dist_var,
+/// var_b) (either order) is taken as sqrt(dist_sq[j]): the caller's squared distances, computed
+/// as Dist computes them (kNoVar: none).
 void eval_expr_pairs(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var_a,
                      const Location* const* a, std::uint8_t var_b, const Location* const* b, std::uint8_t count,
-                     float* out);
+                     float* out, std::uint8_t dist_var = kNoVar, const float* dist_sq = nullptr);
 
 /// Environments one eval_expr_span() call evaluates: its runs are consecutive locations, so
 /// wide builds take 128 at once (8 KB of columns on the host stack); the firmware keeps 8.

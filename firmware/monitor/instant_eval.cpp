@@ -98,9 +98,10 @@ constexpr std::uint16_t kScanCandidates =
     SpatialIndex::kScanMax > 0 ? static_cast<std::uint16_t>(kTypeCount * SpatialIndex::kScanMax) : 4u;
 
 // Bit j of the result: candidate j (j < m, m a multiple of 4, <= 32) is in the annulus, by
-// in_annulus's operations. Wide builds take four lanes per step (GCC vector extensions).
+// in_annulus's operations; q_out[j] its squared distance from the centre. Four lanes per step
+// (GCC vector extensions).
 inline std::uint32_t annulus_bits(const float* x, const float* y, std::uint16_t m, float cx, float cy, float d1_sq,
-                                  float d2_sq) {
+                                  float d2_sq, float* q_out) {
     typedef float V4 __attribute__((vector_size(16)));
     typedef int I4 __attribute__((vector_size(16)));
     const V4 vcx = {cx, cx, cx, cx};
@@ -115,6 +116,7 @@ inline std::uint32_t annulus_bits(const float* x, const float* y, std::uint16_t 
         const V4 dx = vx - vcx;
         const V4 dy = vy - vcy;
         const V4 q = dx * dx + dy * dy;
+        __builtin_memcpy(q_out + j, &q, sizeof q);
         const I4 in = (q >= v1) & (q <= v2);
 #if defined(__SSE__)
         const std::uint32_t b = static_cast<std::uint32_t>(__builtin_ia32_movmskps(reinterpret_cast<V4>(in)));
@@ -166,11 +168,15 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     const float d2_sq = d.d2_m * d.d2_m;
     const std::uint8_t cv = node.depth;   // the outer variable: one centre per outer slot
     const std::uint8_t mv = inner.depth;  // the member
+    // dist(centre, member) is the root of the squared distance the scan tested: the same
+    // operations on the same operands (x_c - x_m is -(x_m - x_c) exactly, its square the same).
+    const std::uint8_t dist_var = d.centre == CentreKind::Var ? d.centre_var : kNoVar;
     Cell* const values = scratch_[n];     // per outer slot: c of the A^op, then the inner value
 
     // Pairs awaiting evaluation; centre[j] = outer slot of pair j (non-decreasing).
     const Location* lc[kExprBatch];
     const Location* lm[kExprBatch];
+    float lq[kExprBatch];  // the pair's squared distance, as the scan computed it
     SlotIndex centre[kExprBatch];
     std::uint8_t k = 0;
     SlotIndex cur = 0;  // the outer slot whose members are being accumulated; those before are done
@@ -198,7 +204,7 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     // the sum's): the caller takes them instead, as if this path had not run.
     const auto flush = [&]() -> bool {
         float v[kExprBatch];
-        eval_expr_pairs(*spec_, body, snap, env, cv, lc, mv, lm, k, v);
+        eval_expr_pairs(*spec_, body, snap, env, cv, lc, mv, lm, k, v, dist_var, lq);
         bool nan = false;
         for (std::uint8_t j = 0; j < k; ++j) nan = nan || v[j] != v[j];
         if (nan) return false;
@@ -248,13 +254,27 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
         py[j] = px[j];
     }
 
+    if (agg) {  // c of every centre, in the outer environment: runs in place (eval_expr_span)
+        SlotIndex at = 0;
+        for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
+            const LocType t = static_cast<LocType>(ot);
+            const AgentIndex c = outer.count(t);
+            for (AgentIndex i = 0; i < c; i = static_cast<AgentIndex>(i + kSpanBatch)) {
+                const std::uint8_t w = static_cast<std::uint8_t>(c - i < kSpanBatch ? c - i : kSpanBatch);
+                float v[kSpanBatch];
+                eval_expr_span(*spec_, inner.expr2, snap, env, cv, snap.of_type(t) + i, w, v);
+                for (std::uint8_t j = 0; j < w; ++j) values[at + j].f = v[j];
+                at = static_cast<SlotIndex>(at + w);
+            }
+        }
+    }
+
     SlotIndex s = 0;
     for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
         const LocType t = static_cast<LocType>(ot);
         const Location* const cbase = snap.of_type(t);
         for (AgentIndex i = 0; i < outer.count(t); ++i, ++s) {
             env[cv] = LocRef{t, i};
-            if (agg) values[s].f = eval_expr(*spec_, inner.expr2, snap, env);  // c: the outer environment
             float cx = d.px_m;
             float cy = d.py_m;
             if (d.centre == CentreKind::Var) {
@@ -269,13 +289,16 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
                 // usual empty word costs its tests alone.
                 const std::uint32_t left = static_cast<std::uint32_t>(padded - j0);
                 const std::uint16_t m = static_cast<std::uint16_t>(left < 32u ? left : 32u);
-                const std::uint32_t hit = annulus_bits(px + j0, py + j0, m, cx, cy, d1_sq, d2_sq);
+                float q[32];
+                const std::uint32_t hit = annulus_bits(px + j0, py + j0, m, cx, cy, d1_sq, d2_sq, q);
                 std::uint32_t h = hit;
                 const int e = except - static_cast<int>(j0);
                 if (e >= 0 && e < 32) h &= ~(1u << e);
                 for (; h != 0; h &= h - 1u) {
+                    const unsigned b = static_cast<unsigned>(__builtin_ctz(h));
                     lc[k] = cbase + i;
-                    lm[k] = pl[j0 + __builtin_ctz(h)];
+                    lm[k] = pl[j0 + b];
+                    lq[k] = q[b];
                     centre[k] = s;
                     if (++k == kExprBatch && !flush()) return false;
                 }
