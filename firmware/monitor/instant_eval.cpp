@@ -144,7 +144,12 @@ bool fused_pairs(const CompiledSpec& spec, const Node& node, const SlotLayout& i
     } else if (inner.kind != NodeKind::Aggregate) {
         return false;
     }
-    return inner.domain.centre != CentreKind::None && scannable(inner.domain, inner_layout);
+    // Every type small enough to scan (the candidates' columns have room for kScanMax per
+    // type), whether the domain has a centre or not (phi3 as written: all pairs are members).
+    for (std::uint8_t k = 0; k < kTypeCount; ++k) {
+        if (inner_layout.count(static_cast<LocType>(k)) > SpatialIndex::kScanMax) return false;
+    }
+    return true;
 }
 
 }  // namespace
@@ -164,13 +169,16 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     const bool is_max = agg ? aop == AggOp::Max : static_cast<CountOp>(inner.op) == CountOp::Max;
     const float id = is_max ? kNegInf : kPosInf;
     const ExprRef body = agg ? inner.expr : spec_->nodes[inner.child[0]].expr;
-    const float d1_sq = d.d1_m * d.d1_m;
-    const float d2_sq = d.d2_m * d.d2_m;
+    // No distance condition: [0, inf] around the outer location takes every candidate (the
+    // snapshot's positions are finite) and gives dist(outer, member) its squares all the same.
+    const bool centred = d.centre != CentreKind::None;
+    const float d1_sq = centred ? d.d1_m * d.d1_m : 0.0f;
+    const float d2_sq = centred ? d.d2_m * d.d2_m : kPosInf;
     const std::uint8_t cv = node.depth;   // the outer variable: one centre per outer slot
     const std::uint8_t mv = inner.depth;  // the member
     // dist(centre, member) is the root of the squared distance the scan tested: the same
     // operations on the same operands (x_c - x_m is -(x_m - x_c) exactly, its square the same).
-    const std::uint8_t dist_var = d.centre == CentreKind::Var ? d.centre_var : kNoVar;
+    const std::uint8_t dist_var = d.centre == CentreKind::Var ? d.centre_var : centred ? kNoVar : cv;
     Cell* const values = scratch_[n];     // per outer slot: c of the A^op, then the inner value
 
     // Pairs awaiting evaluation; centre[j] = outer slot of pair j (non-decreasing).
@@ -205,9 +213,9 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     const auto flush = [&]() -> bool {
         float v[kExprBatch];
         eval_expr_pairs(*spec_, body, snap, env, cv, lc, mv, lm, k, v, dist_var, lq);
-        bool nan = false;
-        for (std::uint8_t j = 0; j < k; ++j) nan = nan || v[j] != v[j];
-        if (nan) return false;
+        unsigned nan = 0;
+        for (std::uint8_t j = 0; j < k; ++j) nan |= static_cast<unsigned>(v[j] != v[j]);
+        if (nan != 0) return false;
         for (std::uint8_t j = 0; j < k;) {
             finish_to(centre[j]);
             std::uint8_t e = j;
@@ -281,6 +289,9 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
                 const Location& c = snap.at(env[d.centre_var]);
                 cx = c.x_m;
                 cy = c.y_m;
+            } else if (!centred) {
+                cx = cbase[i].x_m;
+                cy = cbase[i].y_m;
             }
             const int except = d.except_var != kNoVar ? layout.slot_of(env[d.except_var]) : -1;
             for (std::uint16_t j0 = 0; j0 < padded; j0 = static_cast<std::uint16_t>(j0 + 32u)) {
