@@ -381,12 +381,16 @@ void Engine::run_sample_rows(const Stream& s, const Snapshot& snap, const RingRo
                     float v[kSpanBatch];
                     eval_expr_span(*spec_, e, snap, env, inner, base + i, n, v);
                     bool nan = false;
-                    if (out.stride == 1) {  // copied and checked in one pass
-                        Cell* const dst = out.base + at + i;
-                        for (std::uint8_t j = 0; j < n; ++j) {
-                            dst[j].f = v[j];
-                            nan |= v[j] != v[j];
+                    if (out.stride == 1) {  // copied and checked in one pass, in vector lanes
+                        Cell* __restrict const dst = out.base + at + i;
+                        const float* __restrict const src = v;
+                        std::uint32_t bad = 0;
+                        for (std::uint32_t j = 0; j < n; ++j) {
+                            const float x = src[j];
+                            dst[j].f = x;
+                            bad |= static_cast<std::uint32_t>(x != x);
                         }
+                        nan = bad != 0;
                     } else {
                         for (std::uint8_t j = 0; j < n; ++j) {
                             out[at + i + j] = v[j];
@@ -436,11 +440,16 @@ void Engine::run_temporal(Stream& s, std::uint32_t k) {
             if (in >= n.a_ticks && in <= n.b_ticks) {
                 const RingRow in_row = ring_row(c, in);
                 if (in_row.stride == 1) {
-                    const Cell* const v = in_row.base;
+                    // The state and the child's ring are disjoint ranges of the arena: restrict
+                    // lets the compiler run the loop in vector lanes (the same compare and
+                    // select per instance).
+                    Cell* __restrict const a = acc;
+                    const Cell* __restrict const v = in_row.base;
+                    const std::uint32_t count = s.instances;
                     if (is_max) {
-                        for (std::uint32_t i = 0; i < s.instances; ++i) acc[i].f = acc[i].f <= v[i].f ? v[i].f : acc[i].f;
+                        for (std::uint32_t i = 0; i < count; ++i) a[i].f = a[i].f <= v[i].f ? v[i].f : a[i].f;
                     } else {
-                        for (std::uint32_t i = 0; i < s.instances; ++i) acc[i].f = acc[i].f >= v[i].f ? v[i].f : acc[i].f;
+                        for (std::uint32_t i = 0; i < count; ++i) a[i].f = a[i].f >= v[i].f ? v[i].f : a[i].f;
                     }
                 } else {
                     for (std::uint32_t i = 0; i < s.instances; ++i) {

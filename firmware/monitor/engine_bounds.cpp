@@ -146,11 +146,32 @@ std::uint16_t Engine::member_bounds(std::uint16_t child, std::uint32_t first, st
         if (full > 0 && c.running && (open || !w.in_window)) {
             // Every member's child interval is (-inf, +inf), its seen part contiguous: one
             // plain loop (phi2, phi4 every sample), window_interval spelt out per case.
-            const Cell* const seen = state + first;
-            for (std::uint32_t i = 0; i < full; ++i) {
-                const float v = seen[i].f;
-                lo[i].f = is_max ? max_f(v, kNegInf) : (w.only ? min_f(v, kNegInf) : kNegInf);
-                hi[i].f = is_max ? (w.only ? max_f(v, kPosInf) : kPosInf) : min_f(v, kPosInf);
+            // The state and the aux cells are disjoint ranges of the arena (vector lanes).
+            const Cell* __restrict const seen = state + first;
+            Cell* __restrict const lo_r = lo;
+            Cell* __restrict const hi_r = hi;
+            // lo = is_max ? max_f(v, -inf) : (w.only ? min_f(v, -inf) : -inf), hi = is_max ?
+            // (w.only ? max_f(v, +inf) : +inf) : min_f(v, +inf); one loop per case.
+            if (is_max && w.only) {
+                for (std::uint32_t i = 0; i < full; ++i) {
+                    lo_r[i].f = max_f(seen[i].f, kNegInf);
+                    hi_r[i].f = max_f(seen[i].f, kPosInf);
+                }
+            } else if (is_max) {
+                for (std::uint32_t i = 0; i < full; ++i) {
+                    lo_r[i].f = max_f(seen[i].f, kNegInf);
+                    hi_r[i].f = kPosInf;
+                }
+            } else if (w.only) {
+                for (std::uint32_t i = 0; i < full; ++i) {
+                    lo_r[i].f = min_f(seen[i].f, kNegInf);
+                    hi_r[i].f = min_f(seen[i].f, kPosInf);
+                }
+            } else {
+                for (std::uint32_t i = 0; i < full; ++i) {
+                    lo_r[i].f = kNegInf;
+                    hi_r[i].f = min_f(seen[i].f, kPosInf);
+                }
             }
             return static_cast<std::uint16_t>(full);
         }

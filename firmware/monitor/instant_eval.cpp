@@ -217,22 +217,23 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
         for (std::uint8_t j = 0; j < k; ++j) nan |= static_cast<unsigned>(v[j] != v[j]);
         if (nan != 0) return false;
         for (std::uint8_t j = 0; j < k;) {
-            finish_to(centre[j]);
-            std::uint8_t e = j;
-            while (e < k && centre[e] == centre[j]) ++e;
-            // One centre's run, in registers: only what its operator needs.
+            const SlotIndex c = centre[j];
+            finish_to(c);
+            // One centre's run, in registers: only what its operator needs; the run's end is
+            // found in the same pass.
             if (summed) {
-                count = static_cast<std::uint16_t>(count + (e - j));
+                const std::uint8_t j0 = j;
                 float a = sum;
-                for (; j < e; ++j) a += v[j];
+                for (; j < k && centre[j] == c; ++j) a += v[j];
                 sum = a;
+                count = static_cast<std::uint16_t>(count + (j - j0));
             } else if (is_max) {
                 float a = r;
-                for (; j < e; ++j) a = v[j] > a ? v[j] : a;
+                for (; j < k && centre[j] == c; ++j) a = v[j] > a ? v[j] : a;
                 r = a;
             } else {
                 float a = r;
-                for (; j < e; ++j) a = v[j] < a ? v[j] : a;
+                for (; j < k && centre[j] == c; ++j) a = v[j] < a ? v[j] : a;
                 r = a;
             }
         }
