@@ -227,7 +227,8 @@ void SpatialIndex::build(const Snapshot& snap, TypeMask types) {
         const bool scan = wanted && scans_ && snap.count(t) <= kScanMax;
         scan_[k] = snap.of_type(t);
         scan_n_[k] = scan ? snap.count(t) : AgentIndex{0};
-        if (!scan) tree_[k].build(snap.of_type(t), wanted ? snap.count(t) : AgentIndex{0});
+        // A type no domain searches keeps its empty tree: building it again empty is the same tree.
+        if (!scan && (wanted || tree_[k].size() != 0)) tree_[k].build(snap.of_type(t), wanted ? snap.count(t) : AgentIndex{0});
     }
 }
 
