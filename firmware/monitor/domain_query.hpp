@@ -8,19 +8,25 @@
 
 namespace fleet::monitor {
 
+/// The centre of a centred domain: its variable's location, or its fixed point.
+inline void domain_centre(const Domain& d, const LocRef* env, const Snapshot& snap, float& cx, float& cy) {
+    cx = d.px_m;
+    cy = d.py_m;
+    if (d.centre == CentreKind::Var) {
+        const Location& c = snap.at(env[d.centre_var]);
+        cx = c.x_m;
+        cy = c.y_m;
+    }
+}
+
 inline void domain_members(const Domain& d, const SlotLayout& layout, const LocRef* env, const Snapshot& snap,
                            const SpatialIndex& index, SlotMask& out) {
     out.reset(layout.size());
     if (d.centre == CentreKind::None) {
         out.fill(layout.size());
     } else {
-        float cx = d.px_m;
-        float cy = d.py_m;
-        if (d.centre == CentreKind::Var) {
-            const Location& c = snap.at(env[d.centre_var]);
-            cx = c.x_m;
-            cy = c.y_m;
-        }
+        float cx, cy;
+        domain_centre(d, env, snap, cx, cy);
         index.query(d.types, layout, cx, cy, d.d1_m, d.d2_m, out);
     }
     if (d.except_var != kNoVar) {

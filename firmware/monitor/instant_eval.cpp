@@ -58,13 +58,8 @@ template <typename F>
 void for_each_member_value(const CompiledSpec& spec, ExprRef e, const Domain& d, std::uint8_t var,
                            const SlotLayout& layout, const LocRef* env, const Snapshot& snap, F&& emit) {
     const bool centred = d.centre != CentreKind::None;
-    float cx = d.px_m;
-    float cy = d.py_m;
-    if (d.centre == CentreKind::Var) {
-        const Location& c = snap.at(env[d.centre_var]);
-        cx = c.x_m;
-        cy = c.y_m;
-    }
+    float cx, cy;
+    domain_centre(d, env, snap, cx, cy);
     const float d1_sq = d.d1_m * d.d1_m;
     const float d2_sq = d.d2_m * d.d2_m;
     const int except = d.except_var != kNoVar ? layout.slot_of(env[d.except_var]) : -1;
@@ -284,13 +279,9 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
         const Location* const cbase = snap.of_type(t);
         for (AgentIndex i = 0; i < outer.count(t); ++i, ++s) {
             env[cv] = LocRef{t, i};
-            float cx = d.px_m;
-            float cy = d.py_m;
-            if (d.centre == CentreKind::Var) {
-                const Location& c = snap.at(env[d.centre_var]);
-                cx = c.x_m;
-                cy = c.y_m;
-            } else if (!centred) {
+            float cx, cy;
+            domain_centre(d, env, snap, cx, cy);
+            if (!centred) {  // no distance condition: dist() is measured from the outer variable
                 cx = cbase[i].x_m;
                 cy = cbase[i].y_m;
             }

@@ -63,7 +63,7 @@ public:
 
 private:
     static constexpr std::size_t kMs = static_cast<std::size_t>(M > 0 ? M : 1);
-    struct Work;  // one solve's scaled rows and active set (diagonal_qp3_impl.hpp)
+    struct Work;  // one solve's scaled rows and active set (diagonal_qp3_work.hpp)
 
     /// Takes H when it is bit-for-bit new: diagonal with finite positive entries, or not.
     void set_h(const Eigen::Matrix<float, 3, 3>& H);

@@ -1,0 +1,420 @@
+#pragma once
+// DiagonalQp3<M>::Work: one solve's scaled rows and active set, and every step of
+// Goldfarb-Idnani in v = H^{1/2} u with unit-normal rows, where every quantity of an active set
+// of q <= 3 rows has a closed form (the straight-line course included). Included by
+// diagonal_qp3_impl.hpp only; README.md in this folder has the method and tolerances.
+//
+// Rows: m_i = a_i / sqrt(h) (per component), n_i = m_i / |m_i|, c_i = b_i / |m_i|, slack
+// s_i = n_i.v - c_i (a distance). For the active normals n_j the dual vectors p_j (in their
+// span, n_i.p_j = delta_ij) are
+//     q = 1:  p_1 = n_1 / |n_1|^2
+//     q = 2:  d = n_1 x n_2,  p_1 = (n_2 x d) / |d|^2,  p_2 = (d x n_1) / |d|^2
+//     q = 3:  p_1 = (n_2 x n_3) / det,  p_2 = (n_3 x n_1) / det,  p_3 = (n_1 x n_2) / det.
+// A new row n moves the active multipliers by r_j = p_j.n per unit step, and v along its part
+// outside the active span: z = n (q = 0), (n_1 x n) x n_1 / |n_1|^2 (q = 1),
+// d (d.n) / |d|^2 (q = 2), 0 (q = 3). |z|^2 comes from the cross products, not from
+// 1 - cos^2, so it keeps its relative accuracy on the nearly parallel rows a large slack
+// weight makes.
+//
+// Speed: the row loops are branch-free and free of float reductions, which a compiler
+// vectorises (kRowLoop); the rest is a few dozen scalar operations per active-set change.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "diagonal_qp3.hpp"
+
+// The pick loop is unrolled for speed; not when optimising for size (-Os). (Inlining the
+// active-set steps measured slower: more code for the same work.)
+#if defined(__OPTIMIZE_SIZE__)
+#define FLEET_DIAG_QP_UNROLL
+#else
+#define FLEET_DIAG_QP_UNROLL _Pragma("GCC unroll 8")
+#endif
+
+namespace fleet::planner::qp {
+
+namespace diagonal_detail {
+// Tolerances are the general solver's (detail::kFeasTol, kDepTol, kDepTol2 of
+// dense_qp_impl.hpp): violation below -kFeasTol (|v|_max + |c_i|) in distances, dependence
+// below kDepTol of a row's (unit) length.
+
+/// Row loops run over all M rows where the target has vector instructions (a fixed trip
+/// count the compiler vectorises; the masks keep rows past p.rows out), over the p.rows rows
+/// in use on a scalar core, where a loop's cost is its trip count.
+#if defined(__SSE2__) || defined(__ARM_NEON) || defined(__AVX__)
+constexpr bool kRowLoop = true;
+#else
+constexpr bool kRowLoop = false;
+#endif
+
+/// x where mask is all ones, +0 where it is 0, on the bits: a select the compiler vectorises
+/// (a float ?: in a loop it keeps as a branch).
+inline float masked(float x, std::int32_t mask) {
+    std::int32_t b;
+    std::memcpy(&b, &x, sizeof b);
+    b &= mask;
+    std::memcpy(&x, &b, sizeof x);
+    return x;
+}
+
+inline float dot3(const float* a, const float* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline void cross3(const float* a, const float* b, float* c) {
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+}  // namespace diagonal_detail
+
+template <int M>
+struct DiagonalQp3<M>::Work {
+    alignas(16) float n0[kMs], n1[kMs], n2[kMs];  ///< unit normals n_i by component (0: zero or unused row)
+    alignas(16) float c[kMs];    ///< c_i (0 for an unused row)
+    float il[kMs];   ///< 1 / |m_i|: lambda_i = lam_i il_i
+    alignas(16) float tol[kMs];  ///< kFeasTol |c_i|; +inf while row i is active and for an unused row
+    alignas(16) float s[kMs];    ///< slacks at v
+    float v0[3];
+    float v[3];
+    float vmax = 0.0f;  ///< largest |v_k| so far (rounding of v is a few ulps of it)
+    // Active set, in order: normals, multipliers, rows, dual vectors.
+    float an[3][3];
+    float ac[3];
+    float lam[3] = {0.0f, 0.0f, 0.0f};
+    int act[3] = {0, 0, 0};
+    int q = 0;
+    int loop = 0;  ///< trip count of the row loops (kRowLoop)
+    int refines = 0;  ///< refinement rounds done (a straight line hands over after its first)
+    float pd[3][3];
+    float d[3];           ///< q = 2: n_1 x n_2
+    float inv_dd = 0.0f;  ///< q = 2: 1 / |d|^2
+    float inv_nn = 1.0f;  ///< q = 1: 1 / |n_1|^2
+
+    void row(int i, float* m) const {
+        m[0] = n0[i];
+        m[1] = n1[i];
+        m[2] = n2[i];
+    }
+
+    /// s = N v - c for the rows (vmax follows v); returns the most violated row beyond its
+    /// tolerance (the first of equals), -1 when none is. (A branch-free pick, an integer max
+    /// over the violations' float bits, measured no faster: with most rows satisfied the
+    /// compare is well predicted.)
+    int slacks_and_pick() {
+        using namespace diagonal_detail;
+        for (int k = 0; k < 3; ++k) vmax = detail::max_f(vmax, std::fabs(v[k]));
+        const float v_0 = v[0], v_1 = v[1], v_2 = v[2], tol_v = detail::kFeasTol * vmax;
+#if defined(__SSE2__)
+        // From 16 rows an SSE scan without branches: a min reduction, then the first row that
+        // equals it (the scalar scan's pick, bit for bit). With 8 rows the scalar scan's
+        // branches predict well and let the step start early; it measured faster there.
+        if constexpr (M % 4 == 0 && M >= 16) {
+            const __m128 x0 = _mm_set1_ps(v_0), x1 = _mm_set1_ps(v_1), x2 = _mm_set1_ps(v_2), tv = _mm_set1_ps(tol_v);
+            __m128 viol4[kMs / 4];
+            __m128 best = _mm_setzero_ps();
+            for (int b = 0; b < M / 4; ++b) {
+                const __m128 sb = _mm_sub_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(n0 + 4 * b), x0), _mm_mul_ps(_mm_load_ps(n1 + 4 * b), x1)),
+                                                        _mm_mul_ps(_mm_load_ps(n2 + 4 * b), x2)),
+                                             _mm_load_ps(c + 4 * b));
+                _mm_store_ps(s + 4 * b, sb);
+                viol4[b] = _mm_add_ps(_mm_add_ps(sb, tv), _mm_load_ps(tol + 4 * b));
+                best = _mm_min_ps(viol4[b], best);
+            }
+            best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(2, 3, 0, 1)));
+            best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(1, 0, 3, 2)));
+            unsigned bits = 0;
+            for (int b = M / 4 - 1; b >= 0; --b)
+                bits = (bits << 4) | static_cast<unsigned>(_mm_movemask_ps(_mm_cmpeq_ps(viol4[b], best)));
+            return _mm_cvtss_f32(best) < 0.0f ? __builtin_ctz(bits) : -1;
+        }
+#endif
+        const int n = diagonal_detail::kRowLoop ? M : loop;  // a constant trip count vectorises whole
+        float viol[kMs];
+        for (int i = 0; i < n; ++i) {
+            s[i] = n0[i] * v_0 + n1[i] * v_1 + n2[i] * v_2 - c[i];
+            viol[i] = s[i] + tol_v + tol[i];  // < 0: violated (never for NaN)
+        }
+        int pick = -1;
+        float best = 0.0f;
+        FLEET_DIAG_QP_UNROLL for (int i = 0; i < n; ++i) {
+            if (viol[i] < best) best = viol[i], pick = i;
+        }
+        return pick;
+    }
+
+    /// Dual vectors of the active normals (and d, inv_dd when q = 2).
+    void rebuild() {
+        using namespace diagonal_detail;
+        float t[3];
+        if (q == 1) {
+            inv_nn = 1.0f / dot3(an[0], an[0]);
+            for (int k = 0; k < 3; ++k) pd[0][k] = an[0][k] * inv_nn;
+        } else if (q == 2) {
+            cross3(an[0], an[1], d);
+            inv_dd = 1.0f / dot3(d, d);
+            cross3(an[1], d, t);
+            for (int k = 0; k < 3; ++k) pd[0][k] = t[k] * inv_dd;
+            cross3(d, an[0], t);
+            for (int k = 0; k < 3; ++k) pd[1][k] = t[k] * inv_dd;
+        } else if (q == 3) {
+            float t1[3], t2[3];
+            cross3(an[1], an[2], t);
+            cross3(an[2], an[0], t1);
+            cross3(an[0], an[1], t2);
+            const float inv_det = 1.0f / dot3(an[0], t);
+            for (int k = 0; k < 3; ++k) {
+                pd[0][k] = t[k] * inv_det;
+                pd[1][k] = t1[k] * inv_det;
+                pd[2][k] = t2[k] * inv_det;
+            }
+        }
+    }
+
+    /// For a new unit row m: the primal direction z, its |z|^2 (= z.m) and the change r of the
+    /// active multipliers (r_j = 0 for j >= q).
+    void direction(const float* m, float* z, float& zz, float* r) const {
+        using namespace diagonal_detail;
+        r[0] = r[1] = r[2] = 0.0f;
+        for (int j = 0; j < q; ++j) r[j] = dot3(pd[j], m);
+        if (q == 0) {
+            for (int k = 0; k < 3; ++k) z[k] = m[k];
+            zz = dot3(m, m);
+        } else if (q == 1) {
+            float w[3];
+            cross3(an[0], m, w);
+            cross3(w, an[0], z);
+            for (int k = 0; k < 3; ++k) z[k] *= inv_nn;  // |n_1| is 1 up to rounding (or FLT_MIN)
+            zz = dot3(w, w) * inv_nn;
+        } else if (q == 2) {
+            const float dm = dot3(d, m);
+            for (int k = 0; k < 3; ++k) z[k] = d[k] * (dm * inv_dd);
+            zz = dm * dm * inv_dd;
+        } else {
+            z[0] = z[1] = z[2] = 0.0f;
+            zz = 0.0f;
+        }
+    }
+
+    void add(int i, float lam_i) {
+        row(i, an[q]);
+        ac[q] = c[i];
+        lam[q] = lam_i;
+        act[q] = i;
+        tol[i] = detail::kInf;
+        ++q;
+        rebuild();
+    }
+
+    void drop(int j) {
+        tol[act[j]] = detail::kFeasTol * std::fabs(c[act[j]]);
+        for (int k = j; k + 1 < q; ++k) {
+            for (int e = 0; e < 3; ++e) an[k][e] = an[k + 1][e];
+            ac[k] = ac[k + 1];
+            lam[k] = lam[k + 1];
+            act[k] = act[k + 1];
+        }
+        --q;
+        lam[q] = 0.0f;
+        rebuild();
+    }
+
+    /// The cold solve's common course in straight-line code: from v0, add the most violated row
+    /// up to three times, each a full step (no multiplier reaching zero on the way, no
+    /// dependent row), then finish(): at most one refinement. The arithmetic is the
+    /// general loop's, operation for operation, without its active-set bookkeeping. Returns
+    /// true when the solve is done (v, q, act, lam set); false when it needs the general loop,
+    /// with the work in the loop's state after the `it` steps taken (the loop goes on from
+    /// there).
+    bool straight_line(int& it) {
+        using namespace diagonal_detail;
+        float m1[3], m2[3], m3[3], z[3];
+        it = 0;
+        const int i = slacks_and_pick();
+        if (i < 0) return true;
+        // q = 0 -> 1: z = n_i, |z|^2 = |n_i|^2.
+        row(i, m1);
+        const float zz1 = dot3(m1, m1);
+        if (!(zz1 > detail::kDepTol2)) return false;
+        const float t1 = -s[i] / zz1;
+        for (int k = 0; k < 3; ++k) v[k] += t1 * m1[k];
+        float lam1 = t1;
+        tol[i] = detail::kInf;
+        it = 1;
+        const int j = slacks_and_pick();
+        if (j < 0) return finish(1, i, -1, -1, lam1, 0.0f, 0.0f);
+        // q = 1 -> 2: p_1 = n_1 / |n_1|^2, z = (n_1 x m) x n_1 / |n_1|^2.
+        row(j, m2);
+        float lam2;
+        {
+            const float inv_nn1 = 1.0f / dot3(m1, m1);
+            float p1[3], w[3];
+            for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
+            const float r1 = dot3(p1, m2);
+            cross3(m1, m2, w);
+            cross3(w, m1, z);
+            for (int k = 0; k < 3; ++k) z[k] *= inv_nn1;
+            const float zz = dot3(w, w) * inv_nn1;
+            const float s_pick = s[j];
+            // dependent, or a partial step (a drop): the general loop
+            if (!(zz > detail::kDepTol2) || (r1 > 0.0f && lam1 * zz < -s_pick * r1))
+                return hand_over(1, i, -1, -1, lam1, 0.0f, 0.0f);
+            const float t = -s_pick / zz;
+            for (int k = 0; k < 3; ++k) v[k] += t * z[k];
+            lam1 = detail::pos_part(lam1 - t * r1);
+            lam2 = t;
+        }
+        tol[j] = detail::kInf;
+        it = 2;
+        const int l = slacks_and_pick();
+        if (l < 0) return finish(2, i, j, -1, lam1, lam2, 0.0f);
+        // q = 2 -> 3: d = n_1 x n_2, p_1 = (n_2 x d) / |d|^2, p_2 = (d x n_1) / |d|^2,
+        // z = d (d.m) / |d|^2.
+        row(l, m3);
+        float lam3;
+        {
+            float dd[3], t3[3], p1[3], p2[3];
+            cross3(m1, m2, dd);
+            const float inv_dd2 = 1.0f / dot3(dd, dd);
+            cross3(m2, dd, t3);
+            for (int k = 0; k < 3; ++k) p1[k] = t3[k] * inv_dd2;
+            cross3(dd, m1, t3);
+            for (int k = 0; k < 3; ++k) p2[k] = t3[k] * inv_dd2;
+            const float r1 = dot3(p1, m3), r2 = dot3(p2, m3);
+            const float dm = dot3(dd, m3);
+            for (int k = 0; k < 3; ++k) z[k] = dd[k] * (dm * inv_dd2);
+            const float zz = dm * dm * inv_dd2;
+            const float s_pick = s[l];
+            // the general loop's partial-step choice: the smallest lam_j / r_j over r_j > 0
+            int lim = -1;
+            float lam_l = 0.0f, r_l = 1.0f;
+            if (r1 > 0.0f) lim = 0, lam_l = lam1, r_l = r1;
+            if (r2 > 0.0f && (lim < 0 || lam2 * r_l < lam_l * r2)) lim = 1, lam_l = lam2, r_l = r2;
+            if (!(zz > detail::kDepTol2) || (lim >= 0 && lam_l * zz < -s_pick * r_l))
+                return hand_over(2, i, j, -1, lam1, lam2, 0.0f);
+            const float t = -s_pick / zz;
+            for (int k = 0; k < 3; ++k) v[k] += t * z[k];
+            lam1 = detail::pos_part(lam1 - t * r1);
+            lam2 = detail::pos_part(lam2 - t * r2);
+            lam3 = t;
+        }
+        tol[l] = detail::kInf;
+        it = 3;
+        if (slacks_and_pick() >= 0) return hand_over(3, i, j, l, lam1, lam2, lam3);
+        return finish(3, i, j, l, lam1, lam2, lam3);
+    }
+
+    /// A warm start from one row in straight-line code (the loop's arithmetic): the row as an
+    /// equality, done when its multiplier is >= 0 and no row is violated. Otherwise the work
+    /// is in the loop's state after the warm start, `it` the drops taken.
+    bool warm_line(int i, int& it) {
+        using namespace diagonal_detail;
+        float m1[3], p1[3], dw[3];
+        row(i, m1);
+        it = 0;
+        if (!(dot3(m1, m1) > detail::kDepTol2)) return false;  // dependent (a zero row): left out
+        const float inv_nn1 = 1.0f / dot3(m1, m1);
+        for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
+        const float res = c[i] - dot3(m1, v0);
+        for (int k = 0; k < 3; ++k) dw[k] = 0.0f + res * p1[k];
+        const float lam1 = dot3(p1, dw);
+        if (lam1 < 0.0f) {  // dropped: the loop starts from v0
+            it = 1;
+            return false;
+        }
+        for (int k = 0; k < 3; ++k) v[k] = v0[k] + dw[k];
+        tol[i] = detail::kInf;
+        if (slacks_and_pick() >= 0) return hand_over(1, i, -1, -1, lam1, 0.0f, 0.0f);
+        return finish(1, i, -1, -1, lam1, 0.0f, 0.0f);
+    }
+
+    /// The straight lines' end, as the general loop ends: a drifted result (the rows undid most
+    /// of v0: a nominal velocity far beyond the box) is refined once and the rows checked
+    /// again; one violated then goes to the loop (its second round).
+    bool finish(int q_end, int i, int j, int l, float lam1, float lam2, float lam3) {
+        if (drifted()) {
+            hand_over(q_end, i, j, l, lam1, lam2, lam3);
+            refine();
+            refines = 1;
+            return slacks_and_pick() < 0;
+        }
+        set_active(q_end, i, j, l, lam1, lam2, lam3);  // what report() reads
+        return true;
+    }
+
+    /// Writes straight_line's active set as the general loop keeps it (the dual vectors too).
+    bool hand_over(int q_now, int i, int j, int l, float lam1, float lam2, float lam3) {
+        set_active(q_now, i, j, l, lam1, lam2, lam3);
+        for (int e = 0; e < q_now; ++e) {
+            row(act[e], an[e]);
+            ac[e] = c[act[e]];
+        }
+        rebuild();
+        return false;
+    }
+
+    void set_active(int q_now, int i, int j, int l, float lam1, float lam2, float lam3) {
+        q = q_now;
+        act[0] = i, act[1] = j, act[2] = l;
+        lam[0] = lam1, lam[1] = lam2, lam[2] = lam3;
+    }
+
+    /// The general solver's refinement test: the iterates were much larger than the result (the
+    /// rows undid most of v0), so its rounding may show in a small v.
+    bool drifted() const {
+        float v_abs = 0.0f;
+        for (int k = 0; k < 3; ++k) v_abs = detail::max_f(v_abs, std::fabs(v[k]));
+        return vmax > detail::kRefineRatio * v_abs;
+    }
+
+    /// v = the optimum with the active rows as equalities; lam its multipliers (unclamped).
+    /// Returns the entry with the most negative multiplier, -1 when none is negative.
+    int equality_optimum() {
+        using namespace diagonal_detail;
+        float w[3] = {0.0f, 0.0f, 0.0f};
+        for (int j = 0; j < q; ++j) {
+            const float res = ac[j] - dot3(an[j], v0);
+            for (int k = 0; k < 3; ++k) w[k] += res * pd[j][k];
+        }
+        for (int k = 0; k < 3; ++k) v[k] = v0[k] + w[k];
+        int worst = -1;
+        float lam_min = 0.0f;
+        for (int j = 0; j < q; ++j) {
+            lam[j] = dot3(pd[j], w);
+            if (lam[j] < lam_min) lam_min = lam[j], worst = j;
+        }
+        return worst;
+    }
+
+    /// One refinement on the active set from the current v: v - v0 loses its part outside the
+    /// active span (stationarity), then v moves onto the active rows along the dual vectors,
+    /// and the multipliers are those of the refined v - v0. Rounding of the steps (a few ulps
+    /// of |v|_max) then no longer shows in a small v.
+    void refine() {
+        using namespace diagonal_detail;
+        float dv[3], e[3];
+        for (int k = 0; k < 3; ++k) e[k] = dv[k] = v[k] - v0[k];
+        for (int j = 0; j < q; ++j) {
+            const float l = dot3(pd[j], dv);
+            for (int k = 0; k < 3; ++k) e[k] -= l * an[j][k];
+        }
+        for (int k = 0; k < 3; ++k) v[k] -= e[k];
+        float dp[3] = {0.0f, 0.0f, 0.0f};
+        for (int j = 0; j < q; ++j) {
+            const float res = ac[j] - dot3(an[j], v);
+            for (int k = 0; k < 3; ++k) dp[k] += res * pd[j][k];
+        }
+        for (int k = 0; k < 3; ++k) {
+            v[k] += dp[k];
+            dv[k] = v[k] - v0[k];
+        }
+        for (int j = 0; j < q; ++j) lam[j] = detail::pos_part(dot3(pd[j], dv));
+        vmax = 0.0f;  // slacks_and_pick takes it from the refined v
+    }
+};
+
+}  // namespace fleet::planner::qp
+
+#undef FLEET_DIAG_QP_UNROLL
