@@ -54,13 +54,22 @@ fleet_firmware_capability(coverage
     LINKS fleet_core)
 
 # planner/ (with qp/): composite CBF and the QP of (21)-(22) -> nothing but Eigen.
-fleet_firmware_capability(planner
-    SOURCES
-        planner/planner_params.cpp
-        planner/composite_barrier.cpp
+# The *_instances.cpp files instantiate the solvers at every common size: a compile gate (every
+# line built for the M4F and, with the warnings as errors, in host-debug), never needed to link
+# (each user instantiates what it uses). host-release leaves them out (FLEET_QP_EVERY_SIZE OFF):
+# at -O3 they were 27 of the 150 CPU seconds the test command compiles there.
+option(FLEET_QP_EVERY_SIZE "Instantiate the QP solvers at every common size (compile gate)" ON)
+set(fleet_planner_sources
+    planner/planner_params.cpp
+    planner/composite_barrier.cpp
+    planner/ugv_planner.cpp)
+if(FLEET_QP_EVERY_SIZE OR CMAKE_CROSSCOMPILING)
+    list(APPEND fleet_planner_sources
         planner/qp/dense_qp_instances.cpp
-        planner/qp/diagonal_qp3_instances.cpp
-        planner/ugv_planner.cpp
+        planner/qp/diagonal_qp3_instances.cpp)
+endif()
+fleet_firmware_capability(planner
+    SOURCES ${fleet_planner_sources}
     LINKS Eigen3::Eigen)
 
 # monitor/: the SaSTL engine -> core (TextBuffer for diagnostics).

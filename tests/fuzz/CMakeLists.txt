@@ -42,8 +42,11 @@ target_compile_definitions(fuzz_headers INTERFACE EIGEN_NO_MALLOC)
 target_link_libraries(fuzz_headers INTERFACE Eigen3::Eigen)
 
 # Every firmware source (what fleet_firmware compiles), under its own no-exceptions rule;
-# RTTI stays on for UBSan's vptr check.
+# RTTI stays on for UBSan's vptr check. The QP solvers' every-size instantiations are a compile
+# gate, not code a target runs (firmware/CMakeLists.txt): under the fuzzer's instrumentation they
+# were 45 of the build's 120 CPU seconds.
 file(GLOB_RECURSE fuzz_firmware_sources CONFIGURE_DEPENDS ${FLEET_ROOT}/firmware/*.cpp)
+list(FILTER fuzz_firmware_sources EXCLUDE REGEX "/planner/qp/[a-z0-9_]+_instances\\.cpp$")
 add_library(fuzz_firmware STATIC ${fuzz_firmware_sources})
 target_link_libraries(fuzz_firmware PUBLIC fuzz_headers)
 target_compile_options(fuzz_firmware PRIVATE -fno-exceptions -fno-math-errno)

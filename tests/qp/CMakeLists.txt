@@ -6,18 +6,23 @@ add_library(fleet_qp_reference STATIC qp_reference.cpp)
 target_include_directories(fleet_qp_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(fleet_qp_reference PRIVATE -O2 -Wall -Wextra -Wconversion -Wshadow)
 
+# The batteries run optimised (-Og: as fast here as -O1, which took twice as long to compile them
+# under the sanitizers, and with -g1 line tables only: the sanitizers' reports keep file and line;
+# their locals were optimised out anyway). These sources were half of host-debug's compile time.
+set(fleet_qp_test_options -Og -g1 -Wall -Wextra -Wshadow)
+
 # The reference on its own: hand-solved problems, its KKT residuals, a second method.
 fleet_add_cpputest(test_qp_reference LABEL qp
     SOURCES test_qp_reference.cpp
     LIBS fleet_qp_reference fleet_firmware)
-target_compile_options(test_qp_reference PRIVATE -O1 -Wall -Wextra -Wshadow)
+target_compile_options(test_qp_reference PRIVATE ${fleet_qp_test_options})
 
 # The solver: >= 10 000 seeded random QPs, degenerate and invalid inputs, warm start,
 # allocations, the UGV-shaped problem.
 fleet_add_cpputest(test_qp LABEL qp
     SOURCES test_qp_random.cpp test_qp_degenerate.cpp test_qp_ugv.cpp
     LIBS fleet_qp_reference fleet_firmware)
-target_compile_options(test_qp PRIVATE -O1 -Wall -Wextra -Wshadow)
+target_compile_options(test_qp PRIVATE ${fleet_qp_test_options})
 
 # The same battery on DiagonalQp3 (tested_qp.hpp: the special case wherever N = 3), and the
 # special case against DenseQp on UGV-shaped instances, nearly dependent rows included.
@@ -25,4 +30,4 @@ fleet_add_cpputest(test_qp_diagonal LABEL qp
     SOURCES test_qp_random.cpp test_qp_degenerate.cpp test_qp_ugv.cpp test_qp_diagonal.cpp
     LIBS fleet_qp_reference fleet_firmware)
 target_compile_definitions(test_qp_diagonal PRIVATE FLEET_QP_TEST_DIAGONAL)
-target_compile_options(test_qp_diagonal PRIVATE -O1 -Wall -Wextra -Wshadow)
+target_compile_options(test_qp_diagonal PRIVATE ${fleet_qp_test_options})
