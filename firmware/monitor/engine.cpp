@@ -439,17 +439,11 @@ void Engine::run_temporal(Stream& s, std::uint32_t k) {
         if (input_time(s, k, in)) {
             if (in >= n.a_ticks && in <= n.b_ticks) {
                 const RingRow in_row = ring_row(c, in);
-                if (in_row.stride == 1) {
-                    // The state and the child's ring are disjoint ranges of the arena: restrict
-                    // lets the compiler run the loop in vector lanes (the same compare and
-                    // select per instance).
-                    Cell* __restrict const a = acc;
-                    const Cell* __restrict const v = in_row.base;
-                    const std::uint32_t count = s.instances;
+                if (in_row.stride == 1) {  // the state and the child's ring: disjoint ranges of the arena
                     if (is_max) {
-                        for (std::uint32_t i = 0; i < count; ++i) a[i].f = a[i].f <= v[i].f ? v[i].f : a[i].f;
+                        running_update<true>(acc, in_row.base, s.instances);
                     } else {
-                        for (std::uint32_t i = 0; i < count; ++i) a[i].f = a[i].f >= v[i].f ? v[i].f : a[i].f;
+                        running_update<false>(acc, in_row.base, s.instances);
                     }
                 } else {
                     for (std::uint32_t i = 0; i < s.instances; ++i) {

@@ -29,6 +29,29 @@ inline float window_seen(Cell* state, std::uint32_t window, bool is_max) {
     return dq.empty() ? (is_max ? kNegInf : kPosInf) : dq.front();
 }
 
+// The running extremum of F (kMax) / G over n instances: acc[i] = v[i] when it dominates, by
+// MonoDeque::push's comparison (acc <= v for F, acc >= v for G). GCC 12 does not vectorise a
+// read-modify-write of a union member ("no vectype"), so wide host builds load four cells at
+// a time as a vector (the same compare and select per lane); the firmware keeps the loop.
+template <bool kMax>
+inline void running_update(Cell* __restrict acc, const Cell* __restrict v, std::uint32_t n) {
+    std::uint32_t i = 0;
+    if constexpr (kMaxSlots > 255) {
+        typedef float V4 __attribute__((vector_size(16)));
+        for (; i + 4u <= n; i += 4u) {
+            V4 a, x;
+            __builtin_memcpy(&a, acc + i, sizeof a);
+            __builtin_memcpy(&x, v + i, sizeof x);
+            a = kMax ? (a <= x ? x : a) : (a >= x ? x : a);
+            __builtin_memcpy(acc + i, &a, sizeof a);
+        }
+    }
+    for (; i < n; ++i) {
+        const float a = acc[i].f, x = v[i].f;
+        acc[i].f = kMax ? (a <= x ? x : a) : (a >= x ? x : a);
+    }
+}
+
 inline std::uint32_t cells_for(std::uint64_t n) { return n > 0x7FFFFFFFull ? 0x7FFFFFFFu : static_cast<std::uint32_t>(n); }
 
 // Cells of one recorded member mask: only the words that cover the layout's slots.
