@@ -72,6 +72,7 @@ set(fleet_monitor_sources
     monitor/spec_parser.cpp
     monitor/expr_eval.cpp
     monitor/instant_eval.cpp
+    monitor/instant_pairs.cpp
     monitor/engine.cpp
     monitor/engine_bounds.cpp)
 fleet_firmware_capability(monitor NAME fleet_monitor_lib SOURCES ${fleet_monitor_sources} LINKS fleet_core)

@@ -1,7 +1,5 @@
 #include "monitor/instant_eval.hpp"
 
-#include <limits>
-
 #include "monitor/domain_query.hpp"
 #include "monitor/expr_eval.hpp"
 #include "monitor/spatial_ops.hpp"
@@ -87,48 +85,12 @@ void for_each_member_value(const CompiledSpec& spec, ExprRef e, const Domain& d,
     }
 }
 
-// Candidates of a scanned domain: at most kScanMax per type (at least one vector: the firmware
-// has no such path but compiles it).
-constexpr std::uint16_t kScanCandidates =
-    SpatialIndex::kScanMax > 0 ? static_cast<std::uint16_t>(kTypeCount * SpatialIndex::kScanMax) : 4u;
-
-// Bit j of the result: candidate j (j < m, m a multiple of 4, <= 32) is in the annulus, by
-// in_annulus's operations; q_out[j] its squared distance from the centre. Four lanes per step
-// (GCC vector extensions).
-inline std::uint32_t annulus_bits(const float* x, const float* y, std::uint16_t m, float cx, float cy, float d1_sq,
-                                  float d2_sq, float* q_out) {
-    typedef float V4 __attribute__((vector_size(16)));
-    typedef int I4 __attribute__((vector_size(16)));
-    const V4 vcx = {cx, cx, cx, cx};
-    const V4 vcy = {cy, cy, cy, cy};
-    const V4 v1 = {d1_sq, d1_sq, d1_sq, d1_sq};
-    const V4 v2 = {d2_sq, d2_sq, d2_sq, d2_sq};
-    std::uint32_t hit = 0;
-    for (std::uint16_t j = 0; j < m; j = static_cast<std::uint16_t>(j + 4u)) {
-        V4 vx, vy;
-        __builtin_memcpy(&vx, x + j, sizeof vx);
-        __builtin_memcpy(&vy, y + j, sizeof vy);
-        const V4 dx = vx - vcx;
-        const V4 dy = vy - vcy;
-        const V4 q = dx * dx + dy * dy;
-        __builtin_memcpy(q_out + j, &q, sizeof q);
-        const I4 in = (q >= v1) & (q <= v2);
-#if defined(__SSE__)
-        const std::uint32_t b = static_cast<std::uint32_t>(__builtin_ia32_movmskps(reinterpret_cast<V4>(in)));
-#else
-        const std::uint32_t b = static_cast<std::uint32_t>((in[0] & 1) | (in[1] & 2) | (in[2] & 4) | (in[3] & 8));
-#endif
-        hit |= b << j;
-    }
-    return hit;
-}
-
 // A C^op over a static domain whose body is a spatial operator over small types that the
 // index scans anyway (SpatialIndex::kScanMax): an A^op, or a C^min/C^max of a predicate, whose
 // domain (typically centred on the outer variable: phi1, phi3_near) is tested candidate by
 // candidate for all centres in one pass, the (centre, member) pairs evaluated in batches that
 // span centres (eval_expr_pairs). A centre then pays no member set and no interpreter call of
-// its own, only its candidates' tests. Min/max stream in slot order as the sequential loop of
+// its own, only its candidates' tests (instant_pairs.cpp). Min/max stream in slot order as the sequential loop of
 // extremum() does; the other counting operators need all values at once (they stay general).
 bool fused_pairs(const CompiledSpec& spec, const Node& node, const SlotLayout& inner_layout) {
     if (SpatialIndex::kScanMax == 0 || !node.domain.is_static()) return false;
@@ -149,170 +111,6 @@ bool fused_pairs(const CompiledSpec& spec, const Node& node, const SlotLayout& i
 
 }  // namespace
 
-bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap, float& out) const {
-    const Node& node = spec_->nodes[n];
-    const std::uint16_t in = node.child[0];
-    const Node& inner = spec_->nodes[in];
-    const SlotLayout& outer = layouts_[n];
-    const SlotLayout& layout = layouts_[in];
-    const Domain& d = inner.domain;
-    const bool agg = inner.kind == NodeKind::Aggregate;
-    const AggOp aop = static_cast<AggOp>(inner.op);
-    // What each centre accumulates: the extremum (C^min/C^max, A^min/A^max) or the sum and count
-    // (A^sum/A^avg), each in the order the general paths add their members in.
-    const bool summed = agg && (aop == AggOp::Sum || aop == AggOp::Avg);
-    const bool is_max = agg ? aop == AggOp::Max : static_cast<CountOp>(inner.op) == CountOp::Max;
-    const float id = is_max ? kNegInf : kPosInf;
-    const ExprRef body = agg ? inner.expr : spec_->nodes[inner.child[0]].expr;
-    // No distance condition: [0, inf] around the outer location takes every candidate (the
-    // snapshot's positions are finite) and gives dist(outer, member) its squares all the same.
-    const bool centred = d.centre != CentreKind::None;
-    const float d1_sq = centred ? d.d1_m * d.d1_m : 0.0f;
-    const float d2_sq = centred ? d.d2_m * d.d2_m : kPosInf;
-    const std::uint8_t cv = node.depth;   // the outer variable: one centre per outer slot
-    const std::uint8_t mv = inner.depth;  // the member
-    // dist(centre, member) is the root of the squared distance the scan tested: the same
-    // operations on the same operands (x_c - x_m is -(x_m - x_c) exactly, its square the same).
-    const std::uint8_t dist_var = d.centre == CentreKind::Var ? d.centre_var : centred ? kNoVar : cv;
-    Cell* const values = scratch_[n];     // per outer slot: c of the A^op, then the inner value
-
-    // Pairs awaiting evaluation; centre[j] = outer slot of pair j (non-decreasing).
-    const Location* lc[kExprBatch];
-    const Location* lm[kExprBatch];
-    float lq[kExprBatch];  // the pair's squared distance, as the scan computed it
-    SlotIndex centre[kExprBatch];
-    std::uint8_t k = 0;
-    SlotIndex cur = 0;  // the outer slot whose members are being accumulated; those before are done
-    float r = id;
-    float sum = 0.0f;
-    std::uint16_t count = 0;
-    const auto finish_to = [&](SlotIndex upto) {  // completes slots [cur, upto)
-        for (; cur < upto; ++cur) {
-            if (agg) {
-                AggregateAcc a;
-                a.min = is_max ? kPosInf : r;
-                a.max = is_max ? r : kNegInf;
-                a.sum = sum;
-                a.n = count;
-                values[cur].f = aggregate_robustness(aop, inner.ge, a, values[cur].f);
-            } else {
-                values[cur].f = r;
-            }
-            r = id;
-            sum = 0.0f;
-            count = 0;
-        }
-    };
-    // false: a value is NaN. The NaN the general paths return is theirs to compute (A^op's is
-    // the sum's): the caller takes them instead, as if this path had not run.
-    const auto flush = [&]() -> bool {
-        float v[kExprBatch];
-        eval_expr_pairs(*spec_, body, snap, env, cv, lc, mv, lm, k, v, dist_var, lq);
-        unsigned nan = 0;
-        for (std::uint8_t j = 0; j < k; ++j) nan |= static_cast<unsigned>(v[j] != v[j]);
-        if (nan != 0) return false;
-        for (std::uint8_t j = 0; j < k;) {
-            const SlotIndex c = centre[j];
-            finish_to(c);
-            // One centre's run, in registers: only what its operator needs; the run's end is
-            // found in the same pass.
-            if (summed) {
-                const std::uint8_t j0 = j;
-                float a = sum;
-                for (; j < k && centre[j] == c; ++j) a += v[j];
-                sum = a;
-                count = static_cast<std::uint16_t>(count + (j - j0));
-            } else if (is_max) {
-                float a = r;
-                for (; j < k && centre[j] == c; ++j) a = v[j] > a ? v[j] : a;
-                r = a;
-            } else {
-                float a = r;
-                for (; j < k && centre[j] == c; ++j) a = v[j] < a ? v[j] : a;
-                r = a;
-            }
-        }
-        k = 0;
-        return true;
-    };
-
-    // The candidates in slot order as columns, padded to whole vectors with NaN (never a member:
-    // both comparisons are false), gathered once per call instead of once per centre.
-    constexpr std::uint16_t kCand = kScanCandidates;
-    float px[kCand];
-    float py[kCand];
-    const Location* pl[kCand];
-    std::uint16_t nc = 0;
-    for (std::uint8_t mt = 0; mt < kTypeCount; ++mt) {
-        const LocType u = static_cast<LocType>(mt);
-        const Location* const base = snap.of_type(u);
-        for (AgentIndex j = 0; j < layout.count(u); ++j, ++nc) {
-            px[nc] = base[j].x_m;
-            py[nc] = base[j].y_m;
-            pl[nc] = base + j;
-        }
-    }
-    const std::uint16_t padded = static_cast<std::uint16_t>((nc + 3u) & ~3u);
-    for (std::uint16_t j = nc; j < padded; ++j) {
-        px[j] = std::numeric_limits<float>::quiet_NaN();
-        py[j] = px[j];
-    }
-
-    if (agg) {  // c of every centre, in the outer environment: runs in place (eval_expr_span)
-        SlotIndex at = 0;
-        for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
-            const LocType t = static_cast<LocType>(ot);
-            const AgentIndex c = outer.count(t);
-            for (AgentIndex i = 0; i < c; i = static_cast<AgentIndex>(i + kSpanBatch)) {
-                const std::uint8_t w = static_cast<std::uint8_t>(c - i < kSpanBatch ? c - i : kSpanBatch);
-                float v[kSpanBatch];
-                eval_expr_span(*spec_, inner.expr2, snap, env, cv, snap.of_type(t) + i, w, v);
-                for (std::uint8_t j = 0; j < w; ++j) values[at + j].f = v[j];
-                at = static_cast<SlotIndex>(at + w);
-            }
-        }
-    }
-
-    SlotIndex s = 0;
-    for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
-        const LocType t = static_cast<LocType>(ot);
-        const Location* const cbase = snap.of_type(t);
-        for (AgentIndex i = 0; i < outer.count(t); ++i, ++s) {
-            env[cv] = LocRef{t, i};
-            float cx, cy;
-            domain_centre(d, env, snap, cx, cy);
-            if (!centred) {  // no distance condition: dist() is measured from the outer variable
-                cx = cbase[i].x_m;
-                cy = cbase[i].y_m;
-            }
-            const int except = d.except_var != kNoVar ? layout.slot_of(env[d.except_var]) : -1;
-            for (std::uint16_t j0 = 0; j0 < padded; j0 = static_cast<std::uint16_t>(j0 + 32u)) {
-                // Up to 32 candidates tested without a branch, four lanes at a time (in_annulus's
-                // operations, README §1.4), then only the members visited: a near domain's
-                // usual empty word costs its tests alone.
-                const std::uint32_t left = static_cast<std::uint32_t>(padded - j0);
-                const std::uint16_t m = static_cast<std::uint16_t>(left < 32u ? left : 32u);
-                float q[32];
-                const std::uint32_t hit = annulus_bits(px + j0, py + j0, m, cx, cy, d1_sq, d2_sq, q);
-                std::uint32_t h = hit;
-                const int e = except - static_cast<int>(j0);
-                if (e >= 0 && e < 32) h &= ~(1u << e);
-                for (; h != 0; h &= h - 1u) {
-                    const unsigned b = static_cast<unsigned>(__builtin_ctz(h));
-                    lc[k] = cbase + i;
-                    lm[k] = pl[j0 + b];
-                    lq[k] = q[b];
-                    centre[k] = s;
-                    if (++k == kExprBatch && !flush()) return false;
-                }
-            }
-        }
-    }
-    if (k > 0 && !flush()) return false;
-    finish_to(s);
-    out = count_robustness(static_cast<CountOp>(node.op), node.param, values, s);
-    return true;
-}
 
 float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, const SpatialIndex& index) const {
     const Node& node = spec_->nodes[n];
