@@ -1,5 +1,6 @@
 // The pair pass of InstantEval (README §2.8): a static C^op over a scanned moving domain,
 // every (centre, member) pair of the small candidate types tested and evaluated in one pass.
+#include <cmath>
 #include <limits>
 
 #include "monitor/domain_query.hpp"
@@ -46,6 +47,52 @@ inline std::uint32_t annulus_bits(const float* x, const float* y, std::uint16_t 
     return hit;
 }
 
+// The least (kMax: the greatest) squared distance from (cx, cy) among candidates j < m (a
+// multiple of 4) in the annulus, by in_annulus's operations, four lanes per step; +inf (-inf)
+// when there is none. A member's square is +0 or more (never NaN, never -0), so the lanes'
+// order does not change the value; a NaN candidate (the padding) is never taken.
+// kOneSided: the annulus bounds the squares on one side only (min with d1 = 0, max with
+// d2 = +inf, as `within [0, r]`): the extremum of all candidates is then the members' one
+// when it meets the other bound, and none is a member otherwise; no select per lane.
+template <bool kMax, bool kOneSided>
+inline float annulus_extremum(const float* x, const float* y, std::uint32_t m, float cx, float cy, float d1_sq,
+                              float d2_sq) {
+    typedef float V4 __attribute__((vector_size(16)));
+    constexpr float kId = kMax ? kNegInf : kPosInf;
+    const V4 vcx = {cx, cx, cx, cx};
+    const V4 vcy = {cy, cy, cy, cy};
+    const V4 v1 = {d1_sq, d1_sq, d1_sq, d1_sq};
+    const V4 v2 = {d2_sq, d2_sq, d2_sq, d2_sq};
+    const V4 id = {kId, kId, kId, kId};
+    V4 acc = id;
+    for (std::uint32_t j = 0; j < m; j += 4u) {
+        V4 vx, vy;
+        __builtin_memcpy(&vx, x + j, sizeof vx);
+        __builtin_memcpy(&vy, y + j, sizeof vy);
+        const V4 dx = vx - vcx;
+        const V4 dy = vy - vcy;
+        const V4 q = dx * dx + dy * dy;
+        V4 member = q;
+        if constexpr (!kOneSided) member = (q >= v1) & (q <= v2) ? q : id;
+        acc = kMax ? (member > acc ? member : acc) : (member < acc ? member : acc);
+    }
+    float r = kId;
+    for (int l = 0; l < 4; ++l) r = kMax ? (acc[l] > r ? acc[l] : r) : (acc[l] < r ? acc[l] : r);
+    if constexpr (kOneSided) return (kMax ? r >= d1_sq : r <= d2_sq) ? r : kId;
+    return r;
+}
+
+// annulus_extremum for the operator and the annulus at hand.
+inline float nearest_square(bool is_max, const float* x, const float* y, std::uint32_t m, float cx, float cy,
+                            float d1_sq, float d2_sq) {
+    if (is_max) {
+        return d2_sq == kPosInf ? annulus_extremum<true, true>(x, y, m, cx, cy, d1_sq, d2_sq)
+                                : annulus_extremum<true, false>(x, y, m, cx, cy, d1_sq, d2_sq);
+    }
+    return d1_sq <= 0.0f ? annulus_extremum<false, true>(x, y, m, cx, cy, d1_sq, d2_sq)
+                         : annulus_extremum<false, false>(x, y, m, cx, cy, d1_sq, d2_sq);
+}
+
 }  // namespace
 
 bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap, float& out) const {
@@ -74,6 +121,12 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     // operations on the same operands (x_c - x_m is -(x_m - x_c) exactly, its square the same).
     const std::uint8_t dist_var = d.centre == CentreKind::Var ? d.centre_var : centred ? kNoVar : cv;
     Cell* const values = scratch_[n];     // per outer slot: c of the A^op, then the inner value
+    // An A^min/A^max of dist(centre, member) alone (eq. (12a)'s nearest UAV): each member's value
+    // is the root of its square, and sqrt is monotone and correctly rounded, so the extremum is
+    // the root of the squares' extremum: no pair is queued, no expression evaluated.
+    const ExprOp& only = spec_->ops[body.begin];
+    const bool nearest = agg && !summed && body.len == 1 && only.code == ExprCode::Dist && dist_var != kNoVar &&
+                         ((only.var == dist_var && only.var2 == mv) || (only.var == mv && only.var2 == dist_var));
 
     // Pairs awaiting evaluation; centre[j] = outer slot of pair j (non-decreasing).
     const Location* lc[kExprBatch];
@@ -145,7 +198,8 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     for (std::uint8_t mt = 0; mt < kTypeCount; ++mt) {
         const LocType u = static_cast<LocType>(mt);
         const Location* const base = snap.of_type(u);
-        for (AgentIndex j = 0; j < layout.count(u); ++j, ++nc) {
+        const AgentIndex count_u = layout.count(u);
+        for (AgentIndex j = 0; j < count_u; ++j, ++nc) {
             px[nc] = base[j].x_m;
             py[nc] = base[j].y_m;
             pl[nc] = base + j;
@@ -185,6 +239,16 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
                 cy = cbase[i].y_m;
             }
             const int except = d.except_var != kNoVar ? layout.slot_of(env[d.except_var]) : -1;
+            if (nearest) {
+                // The excluded candidate becomes NaN for this centre: never a member, as the padding.
+                const float kept_x = except >= 0 ? px[except] : 0.0f;
+                if (except >= 0) px[except] = std::numeric_limits<float>::quiet_NaN();
+                const float q = nearest_square(is_max, px, py, padded, cx, cy, d1_sq, d2_sq);
+                if (except >= 0) px[except] = kept_x;
+                r = q == id ? id : std::sqrt(q);  // none: the identity (sqrt(-inf) would be NaN)
+                finish_to(static_cast<SlotIndex>(s + 1));
+                continue;
+            }
             for (std::uint16_t j0 = 0; j0 < padded; j0 = static_cast<std::uint16_t>(j0 + 32u)) {
                 // Up to 32 candidates tested without a branch, four lanes at a time (in_annulus's
                 // operations, README §1.4), then only the members visited: a near domain's

@@ -94,6 +94,20 @@ TEST(FastPaths, EqualGeneralPathsBitForBit) {
         "F[0, 2] forall u in uav: forall s in signal: min o in obstacle within [0, 30] of u: dist(s, o) >= 1",
         "G[0, 2] forall b in ugv: min o in obstacle within [0, 30] of b: dist(b, o) + inf - inf >= 1",
         "G[0, 2] atleast(2) b in ugv: exists o in obstacle within [0, 12] of b except b: dist(b, o) >= o.r",
+        // A^min/A^max of dist(centre, member) alone (README §2.8): the squares' extremum, one- and
+        // two-sided annuli, except, either operand order, no centre, an outer centre, a fixed
+        // centre (not dist from the centre: the queue), empty domains.
+        "F[0, 2] forall s in signal: min a in uav | ugv within [0, 20] of s: dist(a, s) <= 2 * s.sigma",
+        "G[0, 2] forall b in ugv: max c in ugv | target within [3, 18] of b except b: dist(b, c) <= 12",
+        "G[0, 2] forall b in ugv: min c in ugv | target within [4, 25] of b except b: dist(c, b) >= 5",
+        "F[0, 2] forall b in ugv: max c in ugv | obstacle within [6, inf] of b except b: dist(c, b) <= 40",
+        "F[0, 2] exists s in signal: min a in uav | obstacle: dist(s, a) >= 2",
+        "F[0, 2] forall u in uav: forall s in signal: max o in obstacle | target within [0, 30] of u: dist(u, o) >= 1",
+        "G[0, 2] forall s in signal: min a in uav within [0, 25] of (30, 30): dist(a, s) <= 9",
+        "F[0, 2] forall s in signal: max a in uav | ugv within [0, 4] of s: dist(s, a) >= 1",
+        "G[0, 2] forall b in ugv: min c in ugv | target within [0, 20] of b except b: dist(b, c) >= 1",
+        "F[0, 2] forall s in signal: forall b in ugv: min c in ugv within [1, 30] of s except b: dist(s, c) <= 9",
+        "F[0, 2] forall b in ugv: max s in signal within [45, inf] of b: dist(b, s) <= 60",
     };
     const std::size_t nf = sizeof fixed / sizeof fixed[0];
     int runs = 0;
