@@ -133,7 +133,10 @@ float InstantEval::eval(std::uint16_t n, LocRef* env, const Snapshot& snap, cons
             const SlotLayout& layout = layouts_[n];
             const Node& child = spec_->nodes[node.child[0]];
             float fused = 0.0f;
-            if (fast_ && fused_pairs(*spec_, node, layouts_[node.child[0]]) && eval_pairs(n, env, snap, fused)) return fused;
+            if (fast_ && fused_pairs(*spec_, node, layouts_[node.child[0]])) {
+                if (nearest_pairs(*spec_, node)) return eval_nearest(n, env, snap);
+                if (eval_pairs(n, env, snap, fused)) return fused;
+            }
             if (fast_ && child.kind == NodeKind::Pred && node.domain.is_static()) {
                 // Every slot in order: no mask, the members' locations read in place (phi3).
                 Cell* values = scratch_[n];

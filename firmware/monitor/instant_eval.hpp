@@ -14,6 +14,10 @@
 
 namespace fleet::monitor {
 
+/// Node n's pair pass may take eval_nearest (README §2.8): its inner operator is an A^min/A^max
+/// of dist(c, member) alone, c the domain's centre (the outer variable when it has none).
+bool nearest_pairs(const CompiledSpec& spec, const Node& node);
+
 class InstantEval {
 public:
     /// layouts[i] and scratch[i] (cells of kind Count nodes, >= their slot count) per node.
@@ -32,6 +36,9 @@ private:
     /// A static C^op over a scanned moving domain, all (centre, member) pairs in one pass
     /// (README §2.8); false: a member's value was NaN, the general paths decide.
     bool eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap, float& out) const;
+    /// eval_pairs when the inner operator is an A^min/A^max of dist(centre, member) alone
+    /// (nearest_pairs()): the squares' extremum per centre, no pair queued.
+    float eval_nearest(std::uint16_t n, LocRef* env, const Snapshot& snap) const;
 
     const CompiledSpec* spec_ = nullptr;
     const SlotLayout* layouts_ = nullptr;

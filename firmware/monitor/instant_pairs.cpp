@@ -93,6 +93,24 @@ inline float nearest_square(bool is_max, const float* x, const float* y, std::ui
                          : annulus_extremum<false, false>(x, y, m, cx, cy, d1_sq, d2_sq);
 }
 
+// c of every centre of an A^op (its threshold, in the outer environment, eq. (6)) into
+// values[slot], runs of the outer layout evaluated in place (eval_expr_span).
+inline void centre_thresholds(const CompiledSpec& spec, ExprRef c, const SlotLayout& outer, const Snapshot& snap,
+                              const LocRef* env, std::uint8_t cv, Cell* values) {
+    SlotIndex at = 0;
+    for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
+        const LocType t = static_cast<LocType>(ot);
+        const AgentIndex count = outer.count(t);
+        for (AgentIndex i = 0; i < count; i = static_cast<AgentIndex>(i + kSpanBatch)) {
+            const std::uint8_t w = static_cast<std::uint8_t>(count - i < kSpanBatch ? count - i : kSpanBatch);
+            float v[kSpanBatch];
+            eval_expr_span(spec, c, snap, env, cv, snap.of_type(t) + i, w, v);
+            for (std::uint8_t j = 0; j < w; ++j) values[at + j].f = v[j];
+            at = static_cast<SlotIndex>(at + w);
+        }
+    }
+}
+
 }  // namespace
 
 bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap, float& out) const {
@@ -121,12 +139,6 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     // operations on the same operands (x_c - x_m is -(x_m - x_c) exactly, its square the same).
     const std::uint8_t dist_var = d.centre == CentreKind::Var ? d.centre_var : centred ? kNoVar : cv;
     Cell* const values = scratch_[n];     // per outer slot: c of the A^op, then the inner value
-    // An A^min/A^max of dist(centre, member) alone (eq. (12a)'s nearest UAV): each member's value
-    // is the root of its square, and sqrt is monotone and correctly rounded, so the extremum is
-    // the root of the squares' extremum: no pair is queued, no expression evaluated.
-    const ExprOp& only = spec_->ops[body.begin];
-    const bool nearest = agg && !summed && body.len == 1 && only.code == ExprCode::Dist && dist_var != kNoVar &&
-                         ((only.var == dist_var && only.var2 == mv) || (only.var == mv && only.var2 == dist_var));
 
     // Pairs awaiting evaluation; centre[j] = outer slot of pair j (non-decreasing).
     const Location* lc[kExprBatch];
@@ -198,8 +210,7 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     for (std::uint8_t mt = 0; mt < kTypeCount; ++mt) {
         const LocType u = static_cast<LocType>(mt);
         const Location* const base = snap.of_type(u);
-        const AgentIndex count_u = layout.count(u);
-        for (AgentIndex j = 0; j < count_u; ++j, ++nc) {
+        for (AgentIndex j = 0; j < layout.count(u); ++j, ++nc) {
             px[nc] = base[j].x_m;
             py[nc] = base[j].y_m;
             pl[nc] = base + j;
@@ -211,20 +222,7 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
         py[j] = px[j];
     }
 
-    if (agg) {  // c of every centre, in the outer environment: runs in place (eval_expr_span)
-        SlotIndex at = 0;
-        for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
-            const LocType t = static_cast<LocType>(ot);
-            const AgentIndex c = outer.count(t);
-            for (AgentIndex i = 0; i < c; i = static_cast<AgentIndex>(i + kSpanBatch)) {
-                const std::uint8_t w = static_cast<std::uint8_t>(c - i < kSpanBatch ? c - i : kSpanBatch);
-                float v[kSpanBatch];
-                eval_expr_span(*spec_, inner.expr2, snap, env, cv, snap.of_type(t) + i, w, v);
-                for (std::uint8_t j = 0; j < w; ++j) values[at + j].f = v[j];
-                at = static_cast<SlotIndex>(at + w);
-            }
-        }
-    }
+    if (agg) centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
 
     SlotIndex s = 0;
     for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
@@ -239,16 +237,6 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
                 cy = cbase[i].y_m;
             }
             const int except = d.except_var != kNoVar ? layout.slot_of(env[d.except_var]) : -1;
-            if (nearest) {
-                // The excluded candidate becomes NaN for this centre: never a member, as the padding.
-                const float kept_x = except >= 0 ? px[except] : 0.0f;
-                if (except >= 0) px[except] = std::numeric_limits<float>::quiet_NaN();
-                const float q = nearest_square(is_max, px, py, padded, cx, cy, d1_sq, d2_sq);
-                if (except >= 0) px[except] = kept_x;
-                r = q == id ? id : std::sqrt(q);  // none: the identity (sqrt(-inf) would be NaN)
-                finish_to(static_cast<SlotIndex>(s + 1));
-                continue;
-            }
             for (std::uint16_t j0 = 0; j0 < padded; j0 = static_cast<std::uint16_t>(j0 + 32u)) {
                 // Up to 32 candidates tested without a branch, four lanes at a time (in_annulus's
                 // operations, README §1.4), then only the members visited: a near domain's
@@ -275,6 +263,80 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     finish_to(s);
     out = count_robustness(static_cast<CountOp>(node.op), node.param, values, s);
     return true;
+}
+
+bool nearest_pairs(const CompiledSpec& spec, const Node& node) {
+    const Node& inner = spec.nodes[node.child[0]];
+    if (inner.kind != NodeKind::Aggregate) return false;
+    const AggOp op = static_cast<AggOp>(inner.op);
+    const Domain& d = inner.domain;
+    const std::uint8_t dist_var = d.centre == CentreKind::Var ? d.centre_var : d.centre == CentreKind::None ? node.depth : kNoVar;
+    const ExprOp& only = spec.ops[inner.expr.begin];
+    const std::uint8_t mv = inner.depth;
+    return (op == AggOp::Min || op == AggOp::Max) && inner.expr.len == 1 && only.code == ExprCode::Dist &&
+           dist_var != kNoVar && ((only.var == dist_var && only.var2 == mv) || (only.var == mv && only.var2 == dist_var));
+}
+
+// eval_pairs for an A^min/A^max of dist(centre, member) alone (eq. (12a)'s nearest UAV): each
+// member's value is the root of its squared distance, and sqrt is monotone and correctly
+// rounded, so the extremum is the root of the squares' extremum: per centre one pass over the
+// candidates' columns, no pair queued, no expression evaluated. No member value is NaN (the
+// snapshot's positions are finite): nothing for the general paths to take over.
+float InstantEval::eval_nearest(std::uint16_t n, LocRef* env, const Snapshot& snap) const {
+    const Node& node = spec_->nodes[n];
+    const Node& inner = spec_->nodes[node.child[0]];
+    const SlotLayout& outer = layouts_[n];
+    const SlotLayout& layout = layouts_[node.child[0]];
+    const Domain& d = inner.domain;
+    const AggOp op = static_cast<AggOp>(inner.op);
+    const bool is_max = op == AggOp::Max;
+    const float id = is_max ? kNegInf : kPosInf;
+    const bool centred = d.centre != CentreKind::None;  // none: [0, inf] around the outer location
+    const float d1_sq = centred ? d.d1_m * d.d1_m : 0.0f;
+    const float d2_sq = centred ? d.d2_m * d.d2_m : kPosInf;
+    const std::uint8_t cv = node.depth;
+    Cell* const values = scratch_[n];  // per outer slot: c, then the A^op's robustness
+
+    float px[kScanCandidates];  // the candidates in slot order, padded with NaN as in eval_pairs
+    float py[kScanCandidates];
+    std::uint16_t nc = 0;
+    for (std::uint8_t mt = 0; mt < kTypeCount; ++mt) {
+        const LocType u = static_cast<LocType>(mt);
+        const Location* const base = snap.of_type(u);
+        for (AgentIndex j = 0; j < layout.count(u); ++j, ++nc) {
+            px[nc] = base[j].x_m;
+            py[nc] = base[j].y_m;
+        }
+    }
+    const std::uint16_t padded = static_cast<std::uint16_t>((nc + 3u) & ~3u);
+    for (std::uint16_t j = nc; j < padded; ++j) px[j] = py[j] = std::numeric_limits<float>::quiet_NaN();
+    centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
+
+    SlotIndex s = 0;
+    for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
+        const LocType t = static_cast<LocType>(ot);
+        for (AgentIndex i = 0; i < outer.count(t); ++i, ++s) {
+            env[cv] = LocRef{t, i};
+            float cx, cy;
+            domain_centre(d, env, snap, cx, cy);
+            if (!centred) {  // dist() is measured from the outer variable
+                cx = snap.of_type(t)[i].x_m;
+                cy = snap.of_type(t)[i].y_m;
+            }
+            // The excluded candidate is NaN for this centre: never a member, as the padding.
+            const int except = d.except_var != kNoVar ? layout.slot_of(env[d.except_var]) : -1;
+            const float kept_x = except >= 0 ? px[except] : 0.0f;
+            if (except >= 0) px[except] = std::numeric_limits<float>::quiet_NaN();
+            const float q = nearest_square(is_max, px, py, padded, cx, cy, d1_sq, d2_sq);
+            if (except >= 0) px[except] = kept_x;
+            const float r = q == id ? id : std::sqrt(q);  // none: the identity (sqrt(-inf) would be NaN)
+            AggregateAcc a;  // as eval_pairs completes a centre: only min or max is read
+            a.min = is_max ? kPosInf : r;
+            a.max = is_max ? r : kNegInf;
+            values[s].f = aggregate_robustness(op, inner.ge, a, values[s].f);
+        }
+    }
+    return count_robustness(static_cast<CountOp>(node.op), node.param, values, s);
 }
 
 }  // namespace fleet::monitor
