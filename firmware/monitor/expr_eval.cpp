@@ -383,7 +383,13 @@ void eval_expr_pairs(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, 
 
 // GCC turns the result column's copy into out into a memcpy, expanded on x86-64 as rep movsq
 // (a tenth of phi3 at 100 agents, 8 lanes per call); a plain loop is cheaper for such runs.
-[[gnu::optimize("no-tree-loop-distribute-patterns")]]
+// (GCC's attribute; clang, the fuzz build's compiler, has no such pass to turn off.)
+#if defined(__GNUC__) && !defined(__clang__)
+#define FLEET_KEEP_COPY_LOOP [[gnu::optimize("no-tree-loop-distribute-patterns")]]
+#else
+#define FLEET_KEEP_COPY_LOOP
+#endif
+FLEET_KEEP_COPY_LOOP
 void eval_expr_span(const CompiledSpec& spec, ExprRef e, const Snapshot& snap, const LocRef* env, std::uint8_t var,
                     const Location* first, std::uint8_t count, float* out) {
     // Over `count` lanes (loops of run-time length, vectorised all the same): a run is up to

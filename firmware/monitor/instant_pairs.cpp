@@ -73,7 +73,7 @@ inline float annulus_extremum(const float* x, const float* y, std::uint32_t m, f
         const V4 dy = vy - vcy;
         const V4 q = dx * dx + dy * dy;
         V4 member = q;
-        if constexpr (!kOneSided) member = (q >= v1) & (q <= v2) ? q : id;
+        if constexpr (!kOneSided) member = ((q >= v1) & (q <= v2)) ? q : id;
         acc = kMax ? (member > acc ? member : acc) : (member < acc ? member : acc);
     }
     float r = kId;

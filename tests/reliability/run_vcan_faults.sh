@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Faults on the vcan bus (inside User-Mode Linux where the kernel lacks vcan), two missions:
 #   run_vcan_faults.sh BIN_DIR SCENARIO WORK
-# SCENARIO is shortened (t_c 20 s, t_f 40 s); A runs with a 250 ms lockstep timeout, since each
-# lost setpoint or SYNC costs the time master one timeout.
+# SCENARIO is shortened (t_c 20 s, t_f 40 s); A runs with a 100 ms lockstep timeout, since each
+# lost setpoint or SYNC costs the time master one timeout (about 300 of them: 250 ms made A
+# 80 s of waiting); a fault-free tick of this fleet takes about 5 ms in the guest, an injected
+# delay at most 2 ms, so 100 ms still tells lost from slow.
 # A. Every process injects seeded loss, corruption, duplication, delay and reordering into what
 #    it receives (tools/mission_on_bus --faults); UGV 1 is SIGKILLed 3 s in and restarted by its
 #    supervisor (--restart); UGV 2 hangs (SIGSTOP) 6 s in and continues 2 s later. Checked: every
@@ -25,7 +27,7 @@ s["description"] = "ci_small, shortened, for faults over vcan (tests/reliability
 # B compares with the in-process run, so a slow answer must not count as missing: the default
 # timeout. A loses frames on purpose and waits for each lost one: a short timeout.
 json.dump(s, open(sys.argv[3], "w"), indent=1)
-s["node_timeout_ms"] = 250
+s["node_timeout_ms"] = 100
 json.dump(s, open(sys.argv[2], "w"), indent=1)
 PY
 faults=loss=0.02,corrupt=0.01,duplicate=0.01,delay=0.02,delay_max_ms=2,reorder=0.01,seed=3
