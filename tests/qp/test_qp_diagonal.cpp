@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <string>
 
@@ -334,4 +335,80 @@ TEST(QpDiagonal, TheWarmStraightLineIsTheWarmLoopShortened) {
     const std::string label = format("%d of %d warm steps differ, %d finished on the straight line", failed, steps, straight);
     CHECK_TEXT(failed == 0, (label + report).c_str());
     CHECK_TEXT(straight > 0 && straight < steps, label.c_str());  // both ways exercised
+}
+
+namespace {
+
+/// p in a problem sized for M rows (its rows, the rest zero).
+template <int M>
+QpProblem<3, M> resized(const Problem& p) {
+    QpProblem<3, M> q;
+    q.H = p.H;
+    q.f = p.f;
+    q.A.setZero();
+    q.b.setZero();
+    for (int i = 0; i < p.rows; ++i) {
+        q.A.row(i) = p.A.row(i);
+        q.b(i) = p.b(i);
+    }
+    q.rows = p.rows;
+    return q;
+}
+
+/// Same status, active set, iterations, path, and u and lambda bit for bit.
+template <int M>
+bool same_bits(const Solution& a, const QpSolution<3, M>& b, int rows) {
+    bool same = a.status == b.status && a.active_mask == b.active_mask && a.iterations == b.iterations &&
+                a.active_count == b.active_count;
+    for (int k = 0; k < 3; ++k) same = same && std::memcmp(&a.u(k), &b.u(k), sizeof(float)) == 0;
+    for (int i = 0; i < rows; ++i) same = same && std::memcmp(&a.lambda(i), &b.lambda(i), sizeof(float)) == 0;
+    return same;
+}
+
+}  // namespace
+
+TEST(QpDiagonal, TheVectorRowLoopsAreTheScalarOnes) {
+    // kRows = 16 runs the row loops four rows a vector where the host has SSE2; 17 rows (not a
+    // multiple of 4) runs the scalar loops, the Cortex-M4F's. Same operations, so the same
+    // result bit for bit, cold and warm, on UGV-shaped, nearly dependent and random instances
+    // and on invalid ones (a NaN or inf in a used row).
+    int checked = 0, failed = 0;
+    std::string report;
+    DiagonalQp3<kRows> vec_warm;
+    DiagonalQp3<17> scalar_warm;
+    for (std::uint32_t seed = 38000000u; seed < 38004000u; ++seed) {
+        std::mt19937 rng(seed);
+        Problem p;
+        switch (seed % 4) {
+            case 0: p = ugv_instance(rng, 0, false); break;
+            case 1: p = ugv_instance(rng, 8, false); break;
+            case 2: p = ugv_instance(rng, 8, true); break;
+            default: {
+                p = make_instance<3, kRows>(seed).p;
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 3; ++c)
+                        if (r != c) p.H(r, c) = 0.0f;
+            }
+        }
+        if (seed % 97 == 0 && p.rows > 0) p.A(static_cast<int>(seed % static_cast<std::uint32_t>(p.rows)), 1) = std::nanf("");
+        if (seed % 89 == 0 && p.rows > 0) p.b(static_cast<int>(seed % static_cast<std::uint32_t>(p.rows))) = INFINITY;
+        const auto q = resized<17>(p);
+        DiagonalQp3<kRows> vec_cold;
+        DiagonalQp3<17> scalar_cold;
+        Solution a, aw;
+        QpSolution<3, 17> b, bw;
+        vec_cold.solve(p, a, false);
+        scalar_cold.solve(q, b, false);
+        vec_warm.solve(p, aw, true);
+        scalar_warm.solve(q, bw, true);
+        ++checked;
+        const bool same = same_bits(a, b, p.rows) && same_bits(aw, bw, p.rows) && vec_cold.last_path() == scalar_cold.last_path();
+        if (!same) {
+            if (failed < 5)
+                report += format("\n[seed %u] cold mask %#x/%#x it %d/%d u0 %.9g/%.9g; warm mask %#x/%#x u0 %.9g/%.9g", seed, a.active_mask,
+                                 b.active_mask, a.iterations, b.iterations, a.u(0), b.u(0), aw.active_mask, bw.active_mask, aw.u(0), bw.u(0));
+            ++failed;
+        }
+    }
+    CHECK_TEXT(failed == 0, (format("%d of %d differ", failed, checked) + report).c_str());
 }

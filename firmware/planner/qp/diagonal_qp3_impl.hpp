@@ -15,14 +15,14 @@ namespace fleet::planner::qp {
 
 template <int M>
 void DiagonalQp3<M>::set_h(const Eigen::Matrix<float, 3, 3>& H) {
-    if (h_cached_ && std::memcmp(h_cache_, H.data(), sizeof h_cache_) == 0) return;
+    if (h_cached_ && diagonal_detail::same_bits9(h_cache_, H.data())) return;
     std::memcpy(h_cache_, H.data(), sizeof h_cache_);
     h_cached_ = true;
     bool diagonal = true;
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
             if (r != c && H(r, c) != 0.0f) diagonal = false;
-    for (int k = 0; k < 3; ++k) {
+    FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
         const float h = H(k, k);
         // finite, positive, and 1 / sqrt(h) neither zero nor infinite
         const bool normal = h >= std::numeric_limits<float>::min() && h <= std::numeric_limits<float>::max();
@@ -30,7 +30,10 @@ void DiagonalQp3<M>::set_h(const Eigen::Matrix<float, 3, 3>& H) {
     }
     h_diagonal_ = diagonal;
     if (diagonal)
-        for (int k = 0; k < 3; ++k) inv_sqrt_h_[k] = 1.0f / std::sqrt(H(k, k));
+        for (int k = 0; k < 3; ++k) {
+            inv_sqrt_h_[k] = 1.0f / std::sqrt(H(k, k));
+            neg_inv_sqrt_h_[k] = -inv_sqrt_h_[k];
+        }
 }
 
 template <int M>
@@ -56,6 +59,11 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
     const float* bp = p.b.data();
     const float is0 = inv_sqrt_h_[0], is1 = inv_sqrt_h_[1], is2 = inv_sqrt_h_[2];
     std::int32_t bad = 0;
+#if defined(__SSE2__)
+    if constexpr (kSseRows<M>)
+        bad = scale_rows4<M>(a0, a1, a2, bp, rows, inv_sqrt_h_, w.n0, w.n1, w.n2, w.c, w.tol, w.il, w.nsq, w.inv_nsq) ? 1 : 0;
+    else
+#endif
     for (int i = 0; i < (kRowLoop ? M : rows); ++i) {
         const std::int32_t keep = -static_cast<std::int32_t>(i < rows);  // all ones: a used row
         const float m0 = a0[i] * is0, m1 = a1[i] * is1, m2 = a2[i] * is2;
@@ -72,8 +80,8 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
     }
     if (bad != 0) return false;
     float probe = 0.0f;
-    for (int k = 0; k < 3; ++k) {
-        w.v0[k] = -p.f(k) * inv_sqrt_h_[k];
+    FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
+        w.v0[k] = p.f(k) * neg_inv_sqrt_h_[k];  // -f / sqrt(h)
         probe += w.v0[k] - w.v0[k];
         w.v[k] = w.v0[k];
         w.vmax = detail::max_f(w.vmax, std::fabs(w.v0[k]));
@@ -111,7 +119,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
             ++it;
         }
         if (w.q == 0)
-            for (int k = 0; k < 3; ++k) w.v[k] = w.v0[k];
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) w.v[k] = w.v0[k];
     }
 
     // Goldfarb-Idnani: (v, lam >= 0) is always the optimum with the active rows as
@@ -146,9 +154,9 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
                 // Full step -s / |z|^2 puts v on the row; taken unless the partial one is
                 // shorter.
                 const bool full = !dependent && (l < 0 || !(lam_l * zz < -s_pick * r_l));
-                const float t = full ? -s_pick / zz : lam_l / r_l;
+                const float t = full ? (w.q == 0 ? -s_pick * w.inv_zz0(pick, zz) : -s_pick / zz) : lam_l / r_l;
                 if (!dependent)
-                    for (int k = 0; k < 3; ++k) w.v[k] += t * z[k];
+                    FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) w.v[k] += t * z[k];
                 for (int j = 0; j < w.q; ++j) w.lam[j] = detail::pos_part(w.lam[j] - t * r[j]);
                 lam_p += t;
                 ++it;
@@ -171,24 +179,25 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
 
 template <int M>
 bool DiagonalQp3<M>::report(const Work& w, int it, int rows, QpSolution<3, M>& out) {
-    // A non-finite result (float overflow on extreme finite data) goes to the general
-    // solver, which says so.
-    float u[3], lam_out[3];
-    float out_probe = 0.0f;
-    for (int k = 0; k < 3; ++k) {
-        u[k] = w.v[k] * inv_sqrt_h_[k];
-        lam_out[k] = k < w.q ? w.lam[k] * w.il[w.act[k]] : 0.0f;
-        out_probe += (u[k] - u[k]) + (lam_out[k] - lam_out[k]);
-    }
-    if (!(out_probe == 0.0f)) return false;
-    std::uint32_t mask = 0;
+    // Written as it is computed; a non-finite result (float overflow on extreme finite data)
+    // then goes to the general solver, which writes every field of out again and says so.
     out.lambda.setZero();
+    std::uint32_t mask = 0;
+    float probe = 0.0f;
     for (int j = 0; j < w.q; ++j) {
-        out.lambda(w.act[j]) = lam_out[j];
-        mask |= 1u << static_cast<unsigned>(w.act[j]);
-        warm_rows_[j] = w.act[j];
+        const int i = w.act[j];
+        const float l = w.lam[j] * w.il[i];
+        probe += l - l;
+        out.lambda(i) = l;
+        mask |= 1u << static_cast<unsigned>(i);
+        warm_rows_[j] = i;
     }
-    for (int k = 0; k < 3; ++k) out.u(k) = u[k];
+    FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
+        const float u = w.v[k] * inv_sqrt_h_[k];
+        probe += u - u;
+        out.u(k) = u;
+    }
+    if (!(probe == 0.0f)) return false;
     out.active_mask = mask;
     out.active_count = static_cast<std::uint8_t>(w.q);
     out.iterations = static_cast<std::uint8_t>(it);
@@ -211,3 +220,5 @@ QpStatus DiagonalQp3<M>::solve(const QpProblem<3, M>& p, QpSolution<3, M>& out, 
 }
 
 }  // namespace fleet::planner::qp
+
+#undef FLEET_DIAG_QP_UNROLL

@@ -22,13 +22,11 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "diagonal_qp3.hpp"
+#include "diagonal_qp3_simd.hpp"
 
-// The pick loop is unrolled for speed; not when optimising for size (-Os). (Inlining the
+// Loops over the 3 components and the pick loop are unrolled for speed (GCC does not at -O2);
+// not when optimising for size (-Os). (Inlining the
 // active-set steps measured slower: more code for the same work.)
 #if defined(__OPTIMIZE_SIZE__)
 #define FLEET_DIAG_QP_UNROLL
@@ -74,9 +72,11 @@ template <int M>
 struct DiagonalQp3<M>::Work {
     alignas(16) float n0[kMs], n1[kMs], n2[kMs];  ///< unit normals n_i by component (0: zero or unused row)
     alignas(16) float c[kMs];    ///< c_i (0 for an unused row)
-    float il[kMs];   ///< 1 / |m_i|: lambda_i = lam_i il_i
+    alignas(16) float il[kMs];   ///< 1 / |m_i|: lambda_i = lam_i il_i
     alignas(16) float tol[kMs];  ///< kFeasTol |c_i|; +inf while row i is active and for an unused row
     alignas(16) float s[kMs];    ///< slacks at v
+    alignas(16) float nsq[kMs];   ///< |n_i|^2 and its inverse, for the step from no active row
+    alignas(16) float inv_nsq[kMs];  ///< (SSE: in the scaling, off the critical path)
     float v0[3];
     float v[3];
     float vmax = 0.0f;  ///< largest |v_k| so far (rounding of v is a few ulps of it)
@@ -93,6 +93,20 @@ struct DiagonalQp3<M>::Work {
     float inv_dd = 0.0f;  ///< q = 2: 1 / |d|^2
     float inv_nn = 1.0f;  ///< q = 1: 1 / |n_1|^2
 
+    /// |n_i|^2 as dot3(n_i, n_i) computes it, and 1 / |n_i|^2: the step from v with no active
+    /// row is -s_i / |n_i|^2, taken as -s_i (1 / |n_i|^2) so that the divide can be done ahead
+    /// for all rows at once (the same bits either way).
+    float zz0(int i) const {
+        if constexpr (diagonal_detail::kSseRows<M>) return nsq[i];
+        float m[3];
+        row(i, m);
+        return diagonal_detail::dot3(m, m);
+    }
+    float inv_zz0(int i, float zz_i) const {
+        if constexpr (diagonal_detail::kSseRows<M>) return inv_nsq[i];
+        return 1.0f / zz_i;
+    }
+
     void row(int i, float* m) const {
         m[0] = n0[i];
         m[1] = n1[i];
@@ -105,31 +119,10 @@ struct DiagonalQp3<M>::Work {
     /// compare is well predicted.)
     int slacks_and_pick() {
         using namespace diagonal_detail;
-        for (int k = 0; k < 3; ++k) vmax = detail::max_f(vmax, std::fabs(v[k]));
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) vmax = detail::max_f(vmax, std::fabs(v[k]));
         const float v_0 = v[0], v_1 = v[1], v_2 = v[2], tol_v = detail::kFeasTol * vmax;
 #if defined(__SSE2__)
-        // From 16 rows an SSE scan without branches: a min reduction, then the first row that
-        // equals it (the scalar scan's pick, bit for bit). With 8 rows the scalar scan's
-        // branches predict well and let the step start early; it measured faster there.
-        if constexpr (M % 4 == 0 && M >= 16) {
-            const __m128 x0 = _mm_set1_ps(v_0), x1 = _mm_set1_ps(v_1), x2 = _mm_set1_ps(v_2), tv = _mm_set1_ps(tol_v);
-            __m128 viol4[kMs / 4];
-            __m128 best = _mm_setzero_ps();
-            for (int b = 0; b < M / 4; ++b) {
-                const __m128 sb = _mm_sub_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(n0 + 4 * b), x0), _mm_mul_ps(_mm_load_ps(n1 + 4 * b), x1)),
-                                                        _mm_mul_ps(_mm_load_ps(n2 + 4 * b), x2)),
-                                             _mm_load_ps(c + 4 * b));
-                _mm_store_ps(s + 4 * b, sb);
-                viol4[b] = _mm_add_ps(_mm_add_ps(sb, tv), _mm_load_ps(tol + 4 * b));
-                best = _mm_min_ps(viol4[b], best);
-            }
-            best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(2, 3, 0, 1)));
-            best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(1, 0, 3, 2)));
-            unsigned bits = 0;
-            for (int b = M / 4 - 1; b >= 0; --b)
-                bits = (bits << 4) | static_cast<unsigned>(_mm_movemask_ps(_mm_cmpeq_ps(viol4[b], best)));
-            return _mm_cvtss_f32(best) < 0.0f ? __builtin_ctz(bits) : -1;
-        }
+        if constexpr (kSseRows<M>) return slacks_pick4<M>(n0, n1, n2, c, tol, v, tol_v, s);
 #endif
         const int n = diagonal_detail::kRowLoop ? M : loop;  // a constant trip count vectorises whole
         float viol[kMs];
@@ -151,21 +144,21 @@ struct DiagonalQp3<M>::Work {
         float t[3];
         if (q == 1) {
             inv_nn = 1.0f / dot3(an[0], an[0]);
-            for (int k = 0; k < 3; ++k) pd[0][k] = an[0][k] * inv_nn;
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) pd[0][k] = an[0][k] * inv_nn;
         } else if (q == 2) {
             cross3(an[0], an[1], d);
             inv_dd = 1.0f / dot3(d, d);
             cross3(an[1], d, t);
-            for (int k = 0; k < 3; ++k) pd[0][k] = t[k] * inv_dd;
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) pd[0][k] = t[k] * inv_dd;
             cross3(d, an[0], t);
-            for (int k = 0; k < 3; ++k) pd[1][k] = t[k] * inv_dd;
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) pd[1][k] = t[k] * inv_dd;
         } else if (q == 3) {
             float t1[3], t2[3];
             cross3(an[1], an[2], t);
             cross3(an[2], an[0], t1);
             cross3(an[0], an[1], t2);
             const float inv_det = 1.0f / dot3(an[0], t);
-            for (int k = 0; k < 3; ++k) {
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
                 pd[0][k] = t[k] * inv_det;
                 pd[1][k] = t1[k] * inv_det;
                 pd[2][k] = t2[k] * inv_det;
@@ -180,17 +173,17 @@ struct DiagonalQp3<M>::Work {
         r[0] = r[1] = r[2] = 0.0f;
         for (int j = 0; j < q; ++j) r[j] = dot3(pd[j], m);
         if (q == 0) {
-            for (int k = 0; k < 3; ++k) z[k] = m[k];
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) z[k] = m[k];
             zz = dot3(m, m);
         } else if (q == 1) {
             float w[3];
             cross3(an[0], m, w);
             cross3(w, an[0], z);
-            for (int k = 0; k < 3; ++k) z[k] *= inv_nn;  // |n_1| is 1 up to rounding (or FLT_MIN)
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) z[k] *= inv_nn;  // |n_1| is 1 up to rounding (or FLT_MIN)
             zz = dot3(w, w) * inv_nn;
         } else if (q == 2) {
             const float dm = dot3(d, m);
-            for (int k = 0; k < 3; ++k) z[k] = d[k] * (dm * inv_dd);
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) z[k] = d[k] * (dm * inv_dd);
             zz = dm * dm * inv_dd;
         } else {
             z[0] = z[1] = z[2] = 0.0f;
@@ -236,10 +229,10 @@ struct DiagonalQp3<M>::Work {
         if (i < 0) return true;
         // q = 0 -> 1: z = n_i, |z|^2 = |n_i|^2.
         row(i, m1);
-        const float zz1 = dot3(m1, m1);
+        const float zz1 = zz0(i);
         if (!(zz1 > detail::kDepTol2)) return false;
-        const float t1 = -s[i] / zz1;
-        for (int k = 0; k < 3; ++k) v[k] += t1 * m1[k];
+        const float t1 = -s[i] * inv_zz0(i, zz1);
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) v[k] += t1 * m1[k];
         float lam1 = t1;
         tol[i] = detail::kInf;
         it = 1;
@@ -251,18 +244,18 @@ struct DiagonalQp3<M>::Work {
         {
             const float inv_nn1 = 1.0f / dot3(m1, m1);
             float p1[3], w[3];
-            for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
             const float r1 = dot3(p1, m2);
             cross3(m1, m2, w);
             cross3(w, m1, z);
-            for (int k = 0; k < 3; ++k) z[k] *= inv_nn1;
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) z[k] *= inv_nn1;
             const float zz = dot3(w, w) * inv_nn1;
             const float s_pick = s[j];
             // dependent, or a partial step (a drop): the general loop
             if (!(zz > detail::kDepTol2) || (r1 > 0.0f && lam1 * zz < -s_pick * r1))
                 return hand_over(1, i, -1, -1, lam1, 0.0f, 0.0f);
             const float t = -s_pick / zz;
-            for (int k = 0; k < 3; ++k) v[k] += t * z[k];
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) v[k] += t * z[k];
             lam1 = detail::pos_part(lam1 - t * r1);
             lam2 = t;
         }
@@ -279,12 +272,12 @@ struct DiagonalQp3<M>::Work {
             cross3(m1, m2, dd);
             const float inv_dd2 = 1.0f / dot3(dd, dd);
             cross3(m2, dd, t3);
-            for (int k = 0; k < 3; ++k) p1[k] = t3[k] * inv_dd2;
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) p1[k] = t3[k] * inv_dd2;
             cross3(dd, m1, t3);
-            for (int k = 0; k < 3; ++k) p2[k] = t3[k] * inv_dd2;
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) p2[k] = t3[k] * inv_dd2;
             const float r1 = dot3(p1, m3), r2 = dot3(p2, m3);
             const float dm = dot3(dd, m3);
-            for (int k = 0; k < 3; ++k) z[k] = dd[k] * (dm * inv_dd2);
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) z[k] = dd[k] * (dm * inv_dd2);
             const float zz = dm * dm * inv_dd2;
             const float s_pick = s[l];
             // the general loop's partial-step choice: the smallest lam_j / r_j over r_j > 0
@@ -295,7 +288,7 @@ struct DiagonalQp3<M>::Work {
             if (!(zz > detail::kDepTol2) || (lim >= 0 && lam_l * zz < -s_pick * r_l))
                 return hand_over(2, i, j, -1, lam1, lam2, 0.0f);
             const float t = -s_pick / zz;
-            for (int k = 0; k < 3; ++k) v[k] += t * z[k];
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) v[k] += t * z[k];
             lam1 = detail::pos_part(lam1 - t * r1);
             lam2 = detail::pos_part(lam2 - t * r2);
             lam3 = t;
@@ -316,15 +309,15 @@ struct DiagonalQp3<M>::Work {
         it = 0;
         if (!(dot3(m1, m1) > detail::kDepTol2)) return false;  // dependent (a zero row): left out
         const float inv_nn1 = 1.0f / dot3(m1, m1);
-        for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
         const float res = c[i] - dot3(m1, v0);
-        for (int k = 0; k < 3; ++k) dw[k] = 0.0f + res * p1[k];
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) dw[k] = 0.0f + res * p1[k];
         const float lam1 = dot3(p1, dw);
         if (lam1 < 0.0f) {  // dropped: the loop starts from v0
             it = 1;
             return false;
         }
-        for (int k = 0; k < 3; ++k) v[k] = v0[k] + dw[k];
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) v[k] = v0[k] + dw[k];
         tol[i] = detail::kInf;
         if (slacks_and_pick() >= 0) return hand_over(1, i, -1, -1, lam1, 0.0f, 0.0f);
         return finish(1, i, -1, -1, lam1, 0.0f, 0.0f);
@@ -365,7 +358,7 @@ struct DiagonalQp3<M>::Work {
     /// rows undid most of v0), so its rounding may show in a small v.
     bool drifted() const {
         float v_abs = 0.0f;
-        for (int k = 0; k < 3; ++k) v_abs = detail::max_f(v_abs, std::fabs(v[k]));
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) v_abs = detail::max_f(v_abs, std::fabs(v[k]));
         return vmax > detail::kRefineRatio * v_abs;
     }
 
@@ -376,9 +369,9 @@ struct DiagonalQp3<M>::Work {
         float w[3] = {0.0f, 0.0f, 0.0f};
         for (int j = 0; j < q; ++j) {
             const float res = ac[j] - dot3(an[j], v0);
-            for (int k = 0; k < 3; ++k) w[k] += res * pd[j][k];
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) w[k] += res * pd[j][k];
         }
-        for (int k = 0; k < 3; ++k) v[k] = v0[k] + w[k];
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) v[k] = v0[k] + w[k];
         int worst = -1;
         float lam_min = 0.0f;
         for (int j = 0; j < q; ++j) {
@@ -395,18 +388,18 @@ struct DiagonalQp3<M>::Work {
     void refine() {
         using namespace diagonal_detail;
         float dv[3], e[3];
-        for (int k = 0; k < 3; ++k) e[k] = dv[k] = v[k] - v0[k];
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) e[k] = dv[k] = v[k] - v0[k];
         for (int j = 0; j < q; ++j) {
             const float l = dot3(pd[j], dv);
-            for (int k = 0; k < 3; ++k) e[k] -= l * an[j][k];
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) e[k] -= l * an[j][k];
         }
-        for (int k = 0; k < 3; ++k) v[k] -= e[k];
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) v[k] -= e[k];
         float dp[3] = {0.0f, 0.0f, 0.0f};
         for (int j = 0; j < q; ++j) {
             const float res = ac[j] - dot3(an[j], v);
-            for (int k = 0; k < 3; ++k) dp[k] += res * pd[j][k];
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) dp[k] += res * pd[j][k];
         }
-        for (int k = 0; k < 3; ++k) {
+        FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
             v[k] += dp[k];
             dv[k] = v[k] - v0[k];
         }
@@ -417,4 +410,3 @@ struct DiagonalQp3<M>::Work {
 
 }  // namespace fleet::planner::qp
 
-#undef FLEET_DIAG_QP_UNROLL
