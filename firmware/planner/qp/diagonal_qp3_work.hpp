@@ -16,8 +16,9 @@
 // 1 - cos^2, so it keeps its relative accuracy on the nearly parallel rows a large slack
 // weight makes.
 //
-// Speed: the row loops are branch-free and free of float reductions, which a compiler
-// vectorises (kRowLoop); the rest is a few dozen scalar operations per active-set change.
+// Speed: the row loops are SSE2 four rows a vector where the host has it and M is a multiple of
+// 4 (diagonal_qp3_simd.hpp, the same operations); elsewhere branch-free and free of float
+// reductions (kRowLoop). The rest is a few dozen scalar operations per active-set change.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -114,9 +115,8 @@ struct DiagonalQp3<M>::Work {
     }
 
     /// s = N v - c for the rows (vmax follows v); returns the most violated row beyond its
-    /// tolerance (the first of equals), -1 when none is. (A branch-free pick, an integer max
-    /// over the violations' float bits, measured no faster: with most rows satisfied the
-    /// compare is well predicted.)
+    /// tolerance (the first of equals), -1 when none is. In SSE2 the sign bits of the
+    /// violations decide the common cases; the scalar scan's compares are well predicted.
     int slacks_and_pick() {
         using namespace diagonal_detail;
         FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) vmax = detail::max_f(vmax, std::fabs(v[k]));
