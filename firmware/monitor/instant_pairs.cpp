@@ -47,6 +47,18 @@ inline std::uint32_t annulus_bits(const float* x, const float* y, std::uint16_t 
     return hit;
 }
 
+// annulus_bits' word (m <= 32) for each of w centres, c[i] (or the fixed point (fx, fy) when
+// the centre does not move), without the squares: the same tests, so the same bits.
+inline void annulus_words(const float* x, const float* y, std::uint16_t m, const Location* c, std::uint32_t w,
+                          bool centre_moves, float fx, float fy, float d1_sq, float d2_sq, std::uint32_t* words) {
+    float q[32];
+    for (std::uint32_t i = 0; i < w; ++i) {
+        const float cx = centre_moves ? c[i].x_m : fx;
+        const float cy = centre_moves ? c[i].y_m : fy;
+        words[i] = annulus_bits(x, y, m, cx, cy, d1_sq, d2_sq, q);
+    }
+}
+
 // The least (kMax: the greatest) squared distance from (cx, cy) among candidates j < m (a
 // multiple of 4) in the annulus, by in_annulus's operations, four lanes per step; +inf (-inf)
 // when there is none. A member's square is +0 or more (never NaN, never -0), so the lanes'
@@ -224,40 +236,68 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
 
     if (agg) centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
 
+    // What does not change from centre to centre, found once per call: the annulus's centre
+    // when it is not the outer variable (a fixed point, an enclosing variable), the excluded
+    // slot when `except` names an enclosing variable. Without a distance condition dist() is
+    // measured from the outer variable.
+    const bool centre_moves = !centred || (d.centre == CentreKind::Var && d.centre_var == cv);
+    float fx = 0.0f, fy = 0.0f;
+    if (!centre_moves) domain_centre(d, env, snap, fx, fy);
+    const bool except_moves = d.except_var == cv;
+    const int except_fixed = d.except_var != kNoVar && !except_moves ? layout.slot_of(env[d.except_var]) : -1;
+
+    // One centre's members queued (false: a value was NaN).
+    const auto visit = [&](const Location* c, AgentIndex i, LocType t, SlotIndex slot) -> bool {
+        const float cx = centre_moves ? c->x_m : fx;
+        const float cy = centre_moves ? c->y_m : fy;
+        const int except = except_moves ? layout.slot_of(LocRef{t, i}) : except_fixed;
+        for (std::uint16_t j0 = 0; j0 < padded; j0 = static_cast<std::uint16_t>(j0 + 32u)) {
+            // Up to 32 candidates tested without a branch, four lanes at a time (in_annulus's
+            // operations, README §1.4), then only the members visited.
+            const std::uint32_t left = static_cast<std::uint32_t>(padded - j0);
+            const std::uint16_t m = static_cast<std::uint16_t>(left < 32u ? left : 32u);
+            float q[32];
+            std::uint32_t h = annulus_bits(px + j0, py + j0, m, cx, cy, d1_sq, d2_sq, q);
+            const int e = except - static_cast<int>(j0);
+            if (e >= 0 && e < 32) h &= ~(1u << e);
+            for (; h != 0; h &= h - 1u) {
+                const unsigned b = static_cast<unsigned>(__builtin_ctz(h));
+                lc[k] = c;
+                lm[k] = pl[j0 + b];
+                lq[k] = q[b];
+                centre[k] = slot;
+                if (++k == kExprBatch && !flush()) return false;
+            }
+        }
+        return true;
+    };
+
     SlotIndex s = 0;
     for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
         const LocType t = static_cast<LocType>(ot);
         const Location* const cbase = snap.of_type(t);
-        for (AgentIndex i = 0; i < outer.count(t); ++i, ++s) {
-            env[cv] = LocRef{t, i};
-            float cx, cy;
-            domain_centre(d, env, snap, cx, cy);
-            if (!centred) {  // no distance condition: dist() is measured from the outer variable
-                cx = cbase[i].x_m;
-                cy = cbase[i].y_m;
-            }
-            const int except = d.except_var != kNoVar ? layout.slot_of(env[d.except_var]) : -1;
-            for (std::uint16_t j0 = 0; j0 < padded; j0 = static_cast<std::uint16_t>(j0 + 32u)) {
-                // Up to 32 candidates tested without a branch, four lanes at a time (in_annulus's
-                // operations, README §1.4), then only the members visited: a near domain's
-                // usual empty word costs its tests alone.
-                const std::uint32_t left = static_cast<std::uint32_t>(padded - j0);
-                const std::uint16_t m = static_cast<std::uint16_t>(left < 32u ? left : 32u);
-                float q[32];
-                const std::uint32_t hit = annulus_bits(px + j0, py + j0, m, cx, cy, d1_sq, d2_sq, q);
-                std::uint32_t h = hit;
-                const int e = except - static_cast<int>(j0);
-                if (e >= 0 && e < 32) h &= ~(1u << e);
-                for (; h != 0; h &= h - 1u) {
-                    const unsigned b = static_cast<unsigned>(__builtin_ctz(h));
-                    lc[k] = cbase + i;
-                    lm[k] = pl[j0 + b];
-                    lq[k] = q[b];
-                    centre[k] = s;
-                    if (++k == kExprBatch && !flush()) return false;
+        const std::uint32_t ocount = outer.count(t);
+        if (padded <= 32u) {
+            // One word per centre: the words of a block of centres first, in a loop with no
+            // call in it (its vectors stay in registers), then only the centres with a
+            // candidate in the annulus visited (a near domain's usual centre has none).
+            constexpr std::uint32_t kBlock = 64;
+            std::uint32_t words[kBlock];
+            for (std::uint32_t i0 = 0; i0 < ocount; i0 += kBlock) {
+                const std::uint32_t w = ocount - i0 < kBlock ? ocount - i0 : kBlock;
+                annulus_words(px, py, padded, cbase + i0, w, centre_moves, fx, fy, d1_sq, d2_sq, words);
+                for (std::uint32_t b = 0; b < w; ++b) {
+                    if (words[b] == 0) continue;
+                    const AgentIndex i = static_cast<AgentIndex>(i0 + b);
+                    if (!visit(cbase + i, i, t, static_cast<SlotIndex>(s + i))) return false;
                 }
             }
+        } else {
+            for (std::uint32_t i = 0; i < ocount; ++i) {
+                if (!visit(cbase + i, static_cast<AgentIndex>(i), t, static_cast<SlotIndex>(s + i))) return false;
+            }
         }
+        s = static_cast<SlotIndex>(s + ocount);
     }
     if (k > 0 && !flush()) return false;
     finish_to(s);
