@@ -36,6 +36,9 @@ private:
     /// A static C^op over a scanned moving domain, all (centre, member) pairs in one pass
     /// (README §2.8); false: a member's value was NaN, the general paths decide.
     bool eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap, float& out) const;
+    /// eval_pairs when the inner domain has no distance condition and no `except`: every
+    /// candidate a member of every centre, evaluated member by member over runs of centres.
+    bool eval_product(std::uint16_t n, LocRef* env, const Snapshot& snap, float& out) const;
     /// eval_pairs when the inner operator is an A^min/A^max of dist(centre, member) alone
     /// (nearest_pairs()): the squares' extremum per centre, no pair queued.
     float eval_nearest(std::uint16_t n, LocRef* env, const Snapshot& snap) const;

@@ -132,6 +132,7 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     const SlotLayout& outer = layouts_[n];
     const SlotLayout& layout = layouts_[in];
     const Domain& d = inner.domain;
+    if (d.centre == CentreKind::None && d.except_var == kNoVar) return eval_product(n, env, snap, out);
     const bool agg = inner.kind == NodeKind::Aggregate;
     const AggOp aop = static_cast<AggOp>(inner.op);
     // What each centre accumulates: the extremum (C^min/C^max, A^min/A^max) or the sum and count
@@ -301,6 +302,74 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     }
     if (k > 0 && !flush()) return false;
     finish_to(s);
+    out = count_robustness(static_cast<CountOp>(node.op), node.param, values, s);
+    return true;
+}
+
+// eval_pairs when the inner domain has neither a distance condition nor `except` (phi3 as
+// written): every candidate is a member of every centre. Member by member in slot order, the
+// body is evaluated over a run of centres where they lie (eval_expr_span, the outer variable
+// varying), and each centre combines the value as the queue's runs do: per centre the same
+// operations on the same values in the same order, with no pair queued, no test and no
+// pointer per lane; one interpreter call per member and run of up to kSpanBatch centres.
+bool InstantEval::eval_product(std::uint16_t n, LocRef* env, const Snapshot& snap, float& out) const {
+    const Node& node = spec_->nodes[n];
+    const Node& inner = spec_->nodes[node.child[0]];
+    const SlotLayout& outer = layouts_[n];
+    const SlotLayout& layout = layouts_[node.child[0]];
+    const bool agg = inner.kind == NodeKind::Aggregate;
+    const AggOp aop = static_cast<AggOp>(inner.op);
+    const bool summed = agg && (aop == AggOp::Sum || aop == AggOp::Avg);
+    const bool is_max = agg ? aop == AggOp::Max : static_cast<CountOp>(inner.op) == CountOp::Max;
+    const float id = is_max ? kNegInf : kPosInf;
+    const ExprRef body = agg ? inner.expr : spec_->nodes[inner.child[0]].expr;
+    const std::uint8_t cv = node.depth;
+    const std::uint8_t mv = inner.depth;
+    Cell* const values = scratch_[n];  // per outer slot: c of the A^op, then the inner value
+    if (agg) centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
+    const std::uint16_t members = layout.size();  // every candidate, for every centre
+
+    SlotIndex s = 0;
+    for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
+        const LocType t = static_cast<LocType>(ot);
+        const Location* const cbase = snap.of_type(t);
+        const std::uint32_t ocount = outer.count(t);
+        for (std::uint32_t i0 = 0; i0 < ocount; i0 += kSpanBatch) {
+            const std::uint8_t w = static_cast<std::uint8_t>(ocount - i0 < kSpanBatch ? ocount - i0 : kSpanBatch);
+            float acc[kSpanBatch];  // per centre: the extremum so far, or the sum
+            for (std::uint8_t j = 0; j < w; ++j) acc[j] = summed ? 0.0f : id;
+            for (std::uint8_t mt = 0; mt < kTypeCount; ++mt) {
+                const LocType u = static_cast<LocType>(mt);
+                for (AgentIndex m = 0; m < layout.count(u); ++m) {
+                    env[mv] = LocRef{u, m};
+                    float v[kSpanBatch];
+                    eval_expr_span(*spec_, body, snap, env, cv, cbase + i0, w, v);
+                    unsigned nan = 0;  // NaN: the general paths answer, as in eval_pairs
+                    for (std::uint8_t j = 0; j < w; ++j) nan |= static_cast<unsigned>(v[j] != v[j]);
+                    if (nan != 0) return false;
+                    if (summed) {
+                        for (std::uint8_t j = 0; j < w; ++j) acc[j] += v[j];
+                    } else if (is_max) {
+                        for (std::uint8_t j = 0; j < w; ++j) acc[j] = v[j] > acc[j] ? v[j] : acc[j];
+                    } else {
+                        for (std::uint8_t j = 0; j < w; ++j) acc[j] = v[j] < acc[j] ? v[j] : acc[j];
+                    }
+                }
+            }
+            for (std::uint8_t j = 0; j < w; ++j, ++s) {  // as eval_pairs' finish_to
+                if (agg) {
+                    AggregateAcc a;
+                    a.min = is_max || summed ? kPosInf : acc[j];
+                    a.max = is_max ? acc[j] : kNegInf;
+                    a.sum = summed ? acc[j] : 0.0f;
+                    a.n = summed ? members : 0;
+                    values[s].f = aggregate_robustness(aop, inner.ge, a, values[s].f);
+                } else {
+                    values[s].f = acc[j];
+                }
+            }
+        }
+    }
     out = count_robustness(static_cast<CountOp>(node.op), node.param, values, s);
     return true;
 }
