@@ -108,6 +108,16 @@ TEST(FastPaths, EqualGeneralPathsBitForBit) {
         "G[0, 2] forall b in ugv: min c in ugv | target within [0, 20] of b except b: dist(b, c) >= 1",
         "F[0, 2] forall s in signal: forall b in ugv: min c in ugv within [1, 30] of s except b: dist(s, c) <= 9",
         "F[0, 2] forall b in ugv: max s in signal within [45, inf] of b: dist(b, s) <= 60",
+        // Every candidate a member of every centre (no distance condition, no except): member by
+        // member over runs of centres (README §2.8), every aggregate, min/max counts, NaN.
+        "G[0, 2] forall b in ugv | uav: sum o in obstacle | signal: dist(b, o) - o.x >= -30",
+        "F[0, 2] exists b in ugv: max o in obstacle: o.x - dist(o, b) >= 3",
+        "G[0, 2] forall s in signal | target: avg o in obstacle | target: o.x - 0.5 * dist(o, s) <= 20",
+        "G[0, 2] atleast(2) b in uav: min o in obstacle | signal: dist(b, o) - b.y >= -25",
+        "F[0, 2] exists b in ugv: exists o in obstacle | signal: dist(b, o) - o.x >= 4",
+        "F[0, 2] forall b in ugv: exists o in obstacle: dist(b, o) + inf - inf >= 1",
+        // The queue with what does not move between centres: except an enclosing variable.
+        "G[0, 2] exists a in signal: forall b in ugv: min c in signal | obstacle within [0, 40] of b except a: dist(b, c) + c.x >= 1",
     };
     const std::size_t nf = sizeof fixed / sizeof fixed[0];
     int runs = 0;
@@ -142,6 +152,39 @@ TEST(FastPaths, EqualGeneralPathsBitForBit) {
         }
     }
     LONGS_EQUAL(400, runs);  // 200 seeds x 2 modes
+}
+
+// The pair passes over more centres of one type than a block of annulus words (64) or a run of
+// centres (kSpanBatch in wide builds): the same values as the general paths.
+TEST(FastPaths, PairPassesOverManyCentresEqualGeneralPaths) {
+    constexpr int kMany = kMaxPerType >= 300 ? 300 : static_cast<int>(kMaxPerType);
+    const char* const formulas[] = {
+        "G[0, 2] forall b in ugv: forall o in obstacle: dist(b, o) >= o.r",
+        "G[0, 2] forall b in ugv | uav: avg o in obstacle | signal: dist(b, o) - o.x >= -30",
+        "G[0, 2] forall b in ugv: forall o in obstacle within [0, 10] of b: dist(b, o) >= o.r",
+        "F[0, 2] exists b in uav: max o in obstacle | signal within [2, 15] of b: o.x - dist(o, b) >= 3",
+        "G[0, 2] exists a in signal: forall b in ugv: min c in signal | obstacle within [0, 40] of b except a: dist(b, c) + c.x >= 1",
+    };
+    int runs = 0;
+    for (std::uint32_t seed = 501; seed <= 525; ++seed) {
+        std::mt19937 rng(seed);
+        TraceShape ts;
+        ts.samples = 4;
+        ts.side_m = 60.0f;
+        ts.max_count = {{kMany, kMany, 12, 9, 9}};
+        ts.allow_empty_types = false;
+        const Trace trace = random_trace(rng, ts);
+        const std::string text = "formula phi = " + std::string(formulas[seed % 5]);
+        auto spec = std::make_unique<CompiledSpec>();
+        std::string err;
+        CHECK_TEXT(compile(text, 1.0f, *spec, err), (err + "\n" + text).c_str());
+        const EngineRun fast = run_engine(*spec, trace, EvalMode::Anchored, true);
+        const EngineRun general = run_engine(*spec, trace, EvalMode::Anchored, false);
+        CHECK_TEXT(fast.status == EngineStatus::Ok, text.c_str());
+        check_same(fast, general, "seed " + std::to_string(seed) + " anchored\n" + text);
+        ++runs;
+    }
+    LONGS_EQUAL(25, runs);
 }
 
 // count_robustness's min and max (vector lanes in wide builds) against the sequential loop
