@@ -421,19 +421,23 @@ float InstantEval::eval_nearest(std::uint16_t n, LocRef* env, const Snapshot& sn
     for (std::uint16_t j = nc; j < padded; ++j) px[j] = py[j] = std::numeric_limits<float>::quiet_NaN();
     centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
 
+    // As in eval_pairs: the centre and the excluded slot found once when they do not move.
+    const bool centre_moves = !centred || (d.centre == CentreKind::Var && d.centre_var == cv);
+    float fx = 0.0f, fy = 0.0f;
+    if (!centre_moves) domain_centre(d, env, snap, fx, fy);
+    const bool except_moves = d.except_var == cv;
+    const int except_fixed = d.except_var != kNoVar && !except_moves ? layout.slot_of(env[d.except_var]) : -1;
+
     SlotIndex s = 0;
     for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
         const LocType t = static_cast<LocType>(ot);
-        for (AgentIndex i = 0; i < outer.count(t); ++i, ++s) {
-            env[cv] = LocRef{t, i};
-            float cx, cy;
-            domain_centre(d, env, snap, cx, cy);
-            if (!centred) {  // dist() is measured from the outer variable
-                cx = snap.of_type(t)[i].x_m;
-                cy = snap.of_type(t)[i].y_m;
-            }
+        const Location* const cbase = snap.of_type(t);
+        const AgentIndex ocount = outer.count(t);
+        for (AgentIndex i = 0; i < ocount; ++i, ++s) {
+            const float cx = centre_moves ? cbase[i].x_m : fx;
+            const float cy = centre_moves ? cbase[i].y_m : fy;
             // The excluded candidate is NaN for this centre: never a member, as the padding.
-            const int except = d.except_var != kNoVar ? layout.slot_of(env[d.except_var]) : -1;
+            const int except = except_moves ? layout.slot_of(LocRef{t, i}) : except_fixed;
             const float kept_x = except >= 0 ? px[except] : 0.0f;
             if (except >= 0) px[except] = std::numeric_limits<float>::quiet_NaN();
             const float q = nearest_square(is_max, px, py, padded, cx, cy, d1_sq, d2_sq);

@@ -118,6 +118,8 @@ TEST(FastPaths, EqualGeneralPathsBitForBit) {
         "F[0, 2] forall b in ugv: exists o in obstacle: dist(b, o) + inf - inf >= 1",
         // The queue with what does not move between centres: except an enclosing variable.
         "G[0, 2] exists a in signal: forall b in ugv: min c in signal | obstacle within [0, 40] of b except a: dist(b, c) + c.x >= 1",
+        // The nearest-distance pass likewise.
+        "G[0, 2] exists a in target: forall b in ugv: min c in target | signal within [0, 40] of b except a: dist(b, c) >= 2",
     };
     const std::size_t nf = sizeof fixed / sizeof fixed[0];
     int runs = 0;
@@ -164,9 +166,10 @@ TEST(FastPaths, PairPassesOverManyCentresEqualGeneralPaths) {
         "G[0, 2] forall b in ugv: forall o in obstacle within [0, 10] of b: dist(b, o) >= o.r",
         "F[0, 2] exists b in uav: max o in obstacle | signal within [2, 15] of b: o.x - dist(o, b) >= 3",
         "G[0, 2] exists a in signal: forall b in ugv: min c in signal | obstacle within [0, 40] of b except a: dist(b, c) + c.x >= 1",
+        "G[0, 2] exists a in target: forall b in ugv: min c in target | signal within [0, 40] of b except a: dist(b, c) >= 2",
     };
     int runs = 0;
-    for (std::uint32_t seed = 501; seed <= 525; ++seed) {
+    for (std::uint32_t seed = 501; seed <= 530; ++seed) {
         std::mt19937 rng(seed);
         TraceShape ts;
         ts.samples = 4;
@@ -174,7 +177,7 @@ TEST(FastPaths, PairPassesOverManyCentresEqualGeneralPaths) {
         ts.max_count = {{kMany, kMany, 12, 9, 9}};
         ts.allow_empty_types = false;
         const Trace trace = random_trace(rng, ts);
-        const std::string text = "formula phi = " + std::string(formulas[seed % 5]);
+        const std::string text = "formula phi = " + std::string(formulas[seed % 6]);
         auto spec = std::make_unique<CompiledSpec>();
         std::string err;
         CHECK_TEXT(compile(text, 1.0f, *spec, err), (err + "\n" + text).c_str());
@@ -184,7 +187,7 @@ TEST(FastPaths, PairPassesOverManyCentresEqualGeneralPaths) {
         check_same(fast, general, "seed " + std::to_string(seed) + " anchored\n" + text);
         ++runs;
     }
-    LONGS_EQUAL(25, runs);
+    LONGS_EQUAL(30, runs);
 }
 
 // count_robustness's min and max (vector lanes in wide builds) against the sequential loop
