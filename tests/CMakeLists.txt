@@ -10,12 +10,13 @@ target_link_libraries(fleet_test_support PUBLIC CppUTest::CppUTestExt CppUTest::
 target_link_options(fleet_test_support INTERFACE
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free)
 
-# fleet_add_cpputest(<name> [MISSION] LABEL <capability> SOURCES ... [LIBS ...])
-# One CppUTest binary, registered with CTest under the capability label (docs/design.md §7).
+# fleet_add_cpputest(<name> [MISSION] LABEL <capability> SOURCES ... [LIBS ...] [ARGS ...])
+# One CppUTest binary, registered with CTest under the capability label (docs/design.md §7),
+# run with ARGS (CppUTest's command line, e.g. -xg GROUP to leave a group out).
 # MISSION: a test that runs missions: tests/mission's helpers (mission_files.hpp) on its include
 # path, FLEET_SCENARIO_DIR (sim_host/scenarios) and FLEET_TEST_OUT_DIR (out/ in its build folder).
 function(fleet_add_cpputest name)
-    cmake_parse_arguments(ARG "MISSION" "LABEL" "SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(ARG "MISSION" "LABEL" "SOURCES;LIBS;ARGS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} fleet_test_support)
     if(ARG_MISSION)
@@ -24,7 +25,7 @@ function(fleet_add_cpputest name)
             FLEET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim_host/scenarios"
             FLEET_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
     endif()
-    add_test(NAME ${name} COMMAND ${name})
+    add_test(NAME ${name} COMMAND ${name} ${ARG_ARGS})
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABEL}")
 endfunction()
 

@@ -1,5 +1,5 @@
 // DiagonalQp3 against the general solver DenseQp<3, M> (the rest of the battery runs on it
-// through test_qp_diagonal, see tested_qp.hpp): on UGV-shaped instances (paper eq. 21-22),
+// in test_qp_diagonal, test_qp with FLEET_QP_TESTED=diagonal, see tested_qp.hpp): on UGV-shaped instances (paper eq. 21-22),
 // including nearly dependent rows, both give the optimum to a stated float tolerance and
 // the special case handles them itself; where it does not apply (H not diagonal) or cannot
 // certify (infeasible, invalid input) the result is the general solver's, status and u.
@@ -15,6 +15,7 @@
 #include "qp_checks.hpp"
 #include "qp_instances.hpp"
 #include "qp_reference.hpp"
+#include "tested_qp.hpp"
 
 // CppUTest last: its new/malloc macros must not reach the standard headers.
 #include "CppUTest/TestHarness.h"
@@ -134,6 +135,21 @@ void run_ugv(std::uint32_t first_seed, int count, int vehicles, bool near, const
 }  // namespace
 
 TEST_GROUP(QpDiagonal){};
+
+// This group runs only in test_qp_diagonal, where the battery's N = 3 instances must reach the
+// special case itself: a wrong FLEET_QP_TESTED or a wrapper that always chose DenseQp would
+// leave DiagonalQp3 untested by the battery and every other test still passing.
+TEST(QpDiagonal, TheBatteryRunsOnTheSpecialCase) {
+    CHECK_TRUE(fleet::test::tested_qp_is_diagonal());
+    std::mt19937 rng(30000000u);
+    fleet::test::TestedQp<3, kRows> tested;
+    Solution out;
+    for (int k = 0; k < 20; ++k) {
+        const Problem p = ugv_instance(rng, 8, false);
+        CHECK(tested.solve(p, out) == QpStatus::Optimal);
+        CHECK_TRUE(tested.last_solved_diagonally());
+    }
+}
 
 TEST(QpDiagonal, EqualsTheGeneralSolverOnUgvInstancesM8) { run_ugv(31000000u, 3000, 0, false, "UGV M = 8"); }
 
