@@ -178,7 +178,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
 }
 
 template <int M>
-bool DiagonalQp3<M>::report(const Work& w, int it, int rows, QpSolution<3, M>& out) {
+FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows, QpSolution<3, M>& out) {
     // Written as it is computed; a non-finite result (float overflow on extreme finite data)
     // then goes to the general solver, which writes every field of out again and says so.
     out.lambda.setZero();
@@ -222,3 +222,4 @@ QpStatus DiagonalQp3<M>::solve(const QpProblem<3, M>& p, QpSolution<3, M>& out, 
 }  // namespace fleet::planner::qp
 
 #undef FLEET_DIAG_QP_UNROLL
+#undef FLEET_DIAG_QP_INLINE
