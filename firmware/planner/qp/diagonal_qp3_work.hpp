@@ -26,14 +26,13 @@
 #include "diagonal_qp3.hpp"
 #include "diagonal_qp3_simd.hpp"
 
-// Loops over the 3 components and the pick loop are unrolled for speed (GCC does not at -O2);
-// not when optimising for size (-Os). (Inlining the
-// active-set steps measured slower: more code for the same work.)
-// The report is inlined into its three callers likewise (28 fewer of the 630 instructions of
-// a cold M = 8 solve at -O2).
+// Loops over the 3 components and the pick loop are unrolled for speed (GCC does not at -O2),
+// and the report is inlined into its three callers (28 fewer of the 630 instructions of a cold
+// M = 8 solve at -O2); neither when optimising for size (-Os). (Inlining the active-set steps
+// measured slower: more code for the same work.)
 #if defined(__OPTIMIZE_SIZE__)
 #define FLEET_DIAG_QP_UNROLL
-#define FLEET_DIAG_QP_INLINE inline
+#define FLEET_DIAG_QP_INLINE
 #else
 #define FLEET_DIAG_QP_UNROLL _Pragma("GCC unroll 8")
 #define FLEET_DIAG_QP_INLINE __attribute__((always_inline)) inline
