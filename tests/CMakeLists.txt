@@ -37,7 +37,8 @@ function(fleet_release_test_needs)
     add_dependencies(release_checks ${ARGN})
 endfunction()
 # The long release tests carry COST, about their seconds when run alone: ctest -j starts the
-# longest first (a clean clone has no timing history to order by).
+# longest first (a clean clone has no timing history to order by). So do host-debug's seven
+# longest (13-24 s under the sanitizers), which otherwise started last and ran alone at the end.
 
 # Tests that need the optimised build (off in host-debug, see tests/README.md).
 option(FLEET_VCAN_TESTS "Register the tests that need a vcan interface" ON)

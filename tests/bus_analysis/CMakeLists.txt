@@ -7,3 +7,4 @@ add_test(NAME bus_rta_vs_simulation
 add_test(NAME bus_report
     COMMAND ${FLEET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_bus_report.py)
 set_tests_properties(bus_rta_vs_simulation bus_report PROPERTIES LABELS codec)
+set_tests_properties(bus_report PROPERTIES COST 24)

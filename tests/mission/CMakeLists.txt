@@ -38,7 +38,7 @@ endif()
 add_test(NAME mission_monte_carlo_shards
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_monte_carlo_shards.sh $<TARGET_FILE:fleet_monte_carlo>
         ${PROJECT_SOURCE_DIR}/sim_host/scenarios/ci_small.json ${CMAKE_CURRENT_BINARY_DIR}/monte_carlo_shards)
-set_tests_properties(mission_monte_carlo_shards PROPERTIES LABELS "mission" TIMEOUT 900)
+set_tests_properties(mission_monte_carlo_shards PROPERTIES LABELS "mission" TIMEOUT 900 COST 13)
 
 # The cluster recipes are shell around the program the test above checks: optimised build
 # only (release label), where they take about 20 s and 40 s.
@@ -74,7 +74,8 @@ set_tests_properties(mission_monte_carlo_floors_checker PROPERTIES LABELS "missi
 fleet_add_cpputest(test_advice_from_engine MISSION LABEL mission
     SOURCES test_advice_from_engine.cpp
     LIBS fleet_sim_core)
+set_tests_properties(test_advice_from_engine PROPERTIES COST 22)
 
 # tools/plots over a synthetic mission: every figure drawn, summary.md complete, bad inputs refused.
 add_test(NAME mission_figures_synthetic COMMAND ${PROJECT_SOURCE_DIR}/tools/plots/test_mission_figures.sh)
-set_tests_properties(mission_figures_synthetic PROPERTIES LABELS "mission" TIMEOUT 300)
+set_tests_properties(mission_figures_synthetic PROPERTIES LABELS "mission" TIMEOUT 300 COST 24)

@@ -50,6 +50,7 @@ fleet_add_cpputest(test_monitor_batch_eval_wide LABEL monitor
 fleet_add_cpputest(test_monitor_fast_paths_wide LABEL monitor
     SOURCES test_fast_paths.cpp
     LIBS fleet_monitor_testkit_wide)
+set_tests_properties(test_monitor_fast_paths_wide PROPERTIES COST 18)
 
 # tools/spec_table's C++ constant equals the run-time load (what the flash images embed).
 foreach(variant All Subset)

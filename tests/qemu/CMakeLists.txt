@@ -24,4 +24,4 @@ add_test(NAME qemu_replay_paper_budgets
     COMMAND ${FLEET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_qemu_replay.py --paper
         --target-build ${FLEET_TARGET_BUILD_DIR} --host-build ${PROJECT_BINARY_DIR}
         --out ${CMAKE_CURRENT_BINARY_DIR}/qemu_replay_paper)
-set_tests_properties(qemu_replay_paper_budgets PROPERTIES LABELS target TIMEOUT 280)
+set_tests_properties(qemu_replay_paper_budgets PROPERTIES LABELS target TIMEOUT 280 COST 23)

@@ -8,7 +8,7 @@ set(FLEET_TIMING_TOOL ${PROJECT_SOURCE_DIR}/tools/timing/timing_report)
 add_test(NAME timing_report_outputs
     COMMAND ${FLEET_PYTHON} ${FLEET_TIMING_TEST} --tool ${FLEET_TIMING_TOOL}
         --work ${CMAKE_CURRENT_BINARY_DIR}/outputs Outputs)
-set_tests_properties(timing_report_outputs PROPERTIES LABELS "mission" TIMEOUT 600)
+set_tests_properties(timing_report_outputs PROPERTIES LABELS "mission" TIMEOUT 600 COST 24)
 
 add_test(NAME timing_report_clocks
     COMMAND ${FLEET_PYTHON} ${FLEET_TIMING_TEST} --tool ${FLEET_TIMING_TOOL}
