@@ -123,6 +123,29 @@ inline void centre_thresholds(const CompiledSpec& spec, ExprRef c, const SlotLay
     }
 }
 
+// What each centre of a pair pass folds its members into: the extremum (C^min/C^max,
+// A^min/A^max) or the sum and count (A^sum/A^avg), each in the order the general paths add
+// their members in, and the expression folded (an A^op's body, a C^op's predicate).
+struct InnerFold {
+    bool agg;     ///< an A^op (else a C^op)
+    AggOp aop;
+    bool summed;  ///< A^sum / A^avg
+    bool is_max;
+    float id;     ///< the extremum's identity
+    ExprRef body;
+};
+
+inline InnerFold inner_fold(const CompiledSpec& spec, const Node& inner) {
+    InnerFold f{};
+    f.agg = inner.kind == NodeKind::Aggregate;
+    f.aop = static_cast<AggOp>(inner.op);
+    f.summed = f.agg && (f.aop == AggOp::Sum || f.aop == AggOp::Avg);
+    f.is_max = f.agg ? f.aop == AggOp::Max : static_cast<CountOp>(inner.op) == CountOp::Max;
+    f.id = f.is_max ? kNegInf : kPosInf;
+    f.body = f.agg ? inner.expr : spec.nodes[inner.child[0]].expr;
+    return f;
+}
+
 }  // namespace
 
 bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap, float& out) const {
@@ -133,14 +156,7 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     const SlotLayout& layout = layouts_[in];
     const Domain& d = inner.domain;
     if (d.centre == CentreKind::None && d.except_var == kNoVar) return eval_product(n, env, snap, out);
-    const bool agg = inner.kind == NodeKind::Aggregate;
-    const AggOp aop = static_cast<AggOp>(inner.op);
-    // What each centre accumulates: the extremum (C^min/C^max, A^min/A^max) or the sum and count
-    // (A^sum/A^avg), each in the order the general paths add their members in.
-    const bool summed = agg && (aop == AggOp::Sum || aop == AggOp::Avg);
-    const bool is_max = agg ? aop == AggOp::Max : static_cast<CountOp>(inner.op) == CountOp::Max;
-    const float id = is_max ? kNegInf : kPosInf;
-    const ExprRef body = agg ? inner.expr : spec_->nodes[inner.child[0]].expr;
+    const InnerFold f = inner_fold(*spec_, inner);
     // No distance condition: [0, inf] around the outer location takes every candidate (the
     // snapshot's positions are finite) and gives dist(outer, member) its squares all the same.
     const bool centred = d.centre != CentreKind::None;
@@ -160,22 +176,22 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     SlotIndex centre[kExprBatch];
     std::uint8_t k = 0;
     SlotIndex cur = 0;  // the outer slot whose members are being accumulated; those before are done
-    float r = id;
+    float r = f.id;
     float sum = 0.0f;
     std::uint16_t count = 0;
     const auto finish_to = [&](SlotIndex upto) {  // completes slots [cur, upto)
         for (; cur < upto; ++cur) {
-            if (agg) {
+            if (f.agg) {
                 AggregateAcc a;
-                a.min = is_max ? kPosInf : r;
-                a.max = is_max ? r : kNegInf;
+                a.min = f.is_max ? kPosInf : r;
+                a.max = f.is_max ? r : kNegInf;
                 a.sum = sum;
                 a.n = count;
-                values[cur].f = aggregate_robustness(aop, inner.ge, a, values[cur].f);
+                values[cur].f = aggregate_robustness(f.aop, inner.ge, a, values[cur].f);
             } else {
                 values[cur].f = r;
             }
-            r = id;
+            r = f.id;
             sum = 0.0f;
             count = 0;
         }
@@ -184,7 +200,7 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     // the sum's): the caller takes them instead, as if this path had not run.
     const auto flush = [&]() -> bool {
         float v[kExprBatch];
-        eval_expr_pairs(*spec_, body, snap, env, cv, lc, mv, lm, k, v, dist_var, lq);
+        eval_expr_pairs(*spec_, f.body, snap, env, cv, lc, mv, lm, k, v, dist_var, lq);
         unsigned nan = 0;
         for (std::uint8_t j = 0; j < k; ++j) nan |= static_cast<unsigned>(v[j] != v[j]);
         if (nan != 0) return false;
@@ -193,13 +209,13 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
             finish_to(c);
             // One centre's run, in registers: only what its operator needs; the run's end is
             // found in the same pass.
-            if (summed) {
+            if (f.summed) {
                 const std::uint8_t j0 = j;
                 float a = sum;
                 for (; j < k && centre[j] == c; ++j) a += v[j];
                 sum = a;
                 count = static_cast<std::uint16_t>(count + (j - j0));
-            } else if (is_max) {
+            } else if (f.is_max) {
                 float a = r;
                 for (; j < k && centre[j] == c; ++j) a = v[j] > a ? v[j] : a;
                 r = a;
@@ -235,7 +251,7 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
         py[j] = px[j];
     }
 
-    if (agg) centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
+    if (f.agg) centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
 
     // What does not change from centre to centre, found once per call: the annulus's centre
     // when it is not the outer variable (a fixed point, an enclosing variable), the excluded
@@ -317,16 +333,11 @@ bool InstantEval::eval_product(std::uint16_t n, LocRef* env, const Snapshot& sna
     const Node& inner = spec_->nodes[node.child[0]];
     const SlotLayout& outer = layouts_[n];
     const SlotLayout& layout = layouts_[node.child[0]];
-    const bool agg = inner.kind == NodeKind::Aggregate;
-    const AggOp aop = static_cast<AggOp>(inner.op);
-    const bool summed = agg && (aop == AggOp::Sum || aop == AggOp::Avg);
-    const bool is_max = agg ? aop == AggOp::Max : static_cast<CountOp>(inner.op) == CountOp::Max;
-    const float id = is_max ? kNegInf : kPosInf;
-    const ExprRef body = agg ? inner.expr : spec_->nodes[inner.child[0]].expr;
+    const InnerFold f = inner_fold(*spec_, inner);
     const std::uint8_t cv = node.depth;
     const std::uint8_t mv = inner.depth;
     Cell* const values = scratch_[n];  // per outer slot: c of the A^op, then the inner value
-    if (agg) centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
+    if (f.agg) centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
     const std::uint16_t members = layout.size();  // every candidate, for every centre
 
     SlotIndex s = 0;
@@ -337,19 +348,19 @@ bool InstantEval::eval_product(std::uint16_t n, LocRef* env, const Snapshot& sna
         for (std::uint32_t i0 = 0; i0 < ocount; i0 += kSpanBatch) {
             const std::uint8_t w = static_cast<std::uint8_t>(ocount - i0 < kSpanBatch ? ocount - i0 : kSpanBatch);
             float acc[kSpanBatch];  // per centre: the extremum so far, or the sum
-            for (std::uint8_t j = 0; j < w; ++j) acc[j] = summed ? 0.0f : id;
+            for (std::uint8_t j = 0; j < w; ++j) acc[j] = f.summed ? 0.0f : f.id;
             for (std::uint8_t mt = 0; mt < kTypeCount; ++mt) {
                 const LocType u = static_cast<LocType>(mt);
                 for (AgentIndex m = 0; m < layout.count(u); ++m) {
                     env[mv] = LocRef{u, m};
                     float v[kSpanBatch];
-                    eval_expr_span(*spec_, body, snap, env, cv, cbase + i0, w, v);
+                    eval_expr_span(*spec_, f.body, snap, env, cv, cbase + i0, w, v);
                     unsigned nan = 0;  // NaN: the general paths answer, as in eval_pairs
                     for (std::uint8_t j = 0; j < w; ++j) nan |= static_cast<unsigned>(v[j] != v[j]);
                     if (nan != 0) return false;
-                    if (summed) {
+                    if (f.summed) {
                         for (std::uint8_t j = 0; j < w; ++j) acc[j] += v[j];
-                    } else if (is_max) {
+                    } else if (f.is_max) {
                         for (std::uint8_t j = 0; j < w; ++j) acc[j] = v[j] > acc[j] ? v[j] : acc[j];
                     } else {
                         for (std::uint8_t j = 0; j < w; ++j) acc[j] = v[j] < acc[j] ? v[j] : acc[j];
@@ -357,13 +368,13 @@ bool InstantEval::eval_product(std::uint16_t n, LocRef* env, const Snapshot& sna
                 }
             }
             for (std::uint8_t j = 0; j < w; ++j, ++s) {  // as eval_pairs' finish_to
-                if (agg) {
+                if (f.agg) {
                     AggregateAcc a;
-                    a.min = is_max || summed ? kPosInf : acc[j];
-                    a.max = is_max ? acc[j] : kNegInf;
-                    a.sum = summed ? acc[j] : 0.0f;
-                    a.n = summed ? members : 0;
-                    values[s].f = aggregate_robustness(aop, inner.ge, a, values[s].f);
+                    a.min = f.is_max || f.summed ? kPosInf : acc[j];
+                    a.max = f.is_max ? acc[j] : kNegInf;
+                    a.sum = f.summed ? acc[j] : 0.0f;
+                    a.n = f.summed ? members : 0;
+                    values[s].f = aggregate_robustness(f.aop, inner.ge, a, values[s].f);
                 } else {
                     values[s].f = acc[j];
                 }
