@@ -1,6 +1,8 @@
-# Linux implementations of the HAL seams: CLOCK_MONOTONIC clock and SocketCAN port.
+# Linux implementations of the HAL seams: CLOCK_MONOTONIC clock (and its counter-read form
+# for hosts where clock_gettime is a system call) and SocketCAN port.
 add_library(fleet_hal_linux STATIC
     src/posix_clock.cpp
+    src/tsc_clock.cpp
     src/socketcan_error.cpp
     src/socketcan_filter.cpp
     src/socketcan_port.cpp)

@@ -12,11 +12,11 @@
 #include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
 #include "apps/fault_option.hpp"
+#include "apps/mission_wall_clock.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime_loop.hpp"
 #include "apps/secoc_option.hpp"
 #include "apps/node_params.hpp"
-#include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "replay/replay_command.hpp"
 #include "scenario/mission_spec.hpp"
@@ -45,7 +45,11 @@ int main(int argc, char** argv) {
     sim::FaultOption faults;
     if (!sim::read_fault_option(args, "fleet_monitor", "monitor", 0, faults)) return 2;
     fleet::sim::install_stop_handlers();
-    hal::lnx::PosixClock clock;
+    // The wall clock: the time-stamp counter in lockstep where clock_gettime is a system call
+    // (mission_wall_clock.hpp).
+    const sim::MissionWallClock wall_clock(sim::realtime_requested(args));
+    const hal::Clock& clock = wall_clock.clock();
+    wall_clock.describe("fleet_monitor");
     // The node's own step counters (exit line, status frames) on the clock its steps are
     // judged on: thread CPU time in lockstep, the wall clock in real time (apps/step_timing.hpp),
     // sharing the loop's reads of each step.

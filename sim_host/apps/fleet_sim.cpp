@@ -16,9 +16,9 @@
 #include "apps/can_batching.hpp"
 #include "apps/cli_args.hpp"
 #include "apps/fault_option.hpp"
+#include "apps/mission_wall_clock.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime.hpp"
-#include "hal/linux/posix_clock.hpp"
 #include "hal/linux/socketcan_port.hpp"
 #include "lockstep/sim_core.hpp"
 #include "apps/secoc_option.hpp"
@@ -49,7 +49,11 @@ int main(int argc, char** argv) {
     if (!read_fault_option(args, "fleet_sim", "sim", 0, faults)) return 2;
     if (check_only) return 0;
     fleet::sim::install_stop_handlers();
-    hal::lnx::PosixClock clock;
+    // The wall clock: the time-stamp counter in lockstep where clock_gettime is a system call
+    // (mission_wall_clock.hpp).
+    const MissionWallClock wall_clock(realtime_requested(args));
+    wall_clock.describe("fleet_sim");
+    const hal::Clock& clock = wall_clock.clock();
     hal::lnx::SocketCanPort port(args.get("--iface", "vcan0").c_str(), clock);
     port.set_receive_buffer_bytes(32u << 20);
     fleet::sim::batch_as_time_master(port, secoc.on);

@@ -86,9 +86,15 @@ public:
         // Wall clock read outside the CPU clock: the wall interval encloses the CPU interval.
         // The firmware's own step clock (step_clock()) shares the reads of the clock it is:
         // the start in either mode, the end in lockstep (in real time the wall end must come
-        // after the CPU end).
+        // after the CPU end). On a CPU clock that counts scheduler ticks (User-Mode Linux's,
+        // whose records are reported, not judged) a lockstep step starts on the CPU clock
+        // where the last one ended: one system call fewer per step, and the interval then
+        // holds the frames' handling before the step too.
         const hal::TimeNs start = realtime_ ? step_clock_.begin_step() : clock_.now_ns();
-        const hal::TimeNs cpu_start = realtime_ ? cpu_clock_.now_ns() : step_clock_.begin_step();
+        const bool cpu_from_last = !realtime_ && released_ && timing_.tick_cpu_clock();
+        const hal::TimeNs cpu_start = realtime_        ? cpu_clock_.now_ns()
+                                      : cpu_from_last ? step_clock_.begin_step_at(last_cpu_end_ns_)
+                                                      : step_clock_.begin_step();
         if (!released_) {
             released_ = true;
             first_release_ns_ = start;
@@ -100,6 +106,7 @@ public:
         const hal::TimeNs cpu_end = realtime_ ? cpu_clock_.now_ns() : step_clock_.end_step(burned);
         const hal::TimeNs end = realtime_ ? step_clock_.end_step(true) : clock_.now_ns();
         step_end_ns_ = end;
+        last_cpu_end_ns_ = cpu_end;
         step_end_is_now_ = true;
         next_release_ns_ = first_release_ns_ + static_cast<hal::TimeNs>(k + 1) * period_ns_;
         // Rows count the steps taken; a SYNC the node never heard (lost) has none.
@@ -138,6 +145,7 @@ private:
     hal::TimeNs next_release_ns_ = 0;
     unsigned late_releases_ = 0;
     hal::TimeNs step_end_ns_ = 0;   // the last step's end, read for its record
+    hal::TimeNs last_cpu_end_ns_ = 0;  // its end on the CPU clock
     bool step_end_is_now_ = false;  // no wait since: receive() takes it as the time now
 };
 

@@ -36,6 +36,14 @@ public:
         reads_ = 0;
         return last_ns_;
     }
+    /// The step's start without a read: t, a reading of this clock taken since the last step
+    /// (the last step's end), which the firmware's first read of the step returns.
+    hal::TimeNs begin_step_at(hal::TimeNs t) {
+        last_ns_ = t;
+        primed_ = true;
+        reads_ = 0;
+        return last_ns_;
+    }
     /// The step's end: the firmware's last read of the step when it read again after its start
     /// and nothing ran since (fresh_read false), a new read otherwise.
     hal::TimeNs end_step(bool fresh_read) {

@@ -12,6 +12,7 @@
 // of the guest to the running thread, and the report does not judge on it.
 #include <cinttypes>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <string>
@@ -34,6 +35,10 @@ public:
         if (path_.empty()) return;
         rows_.reserve(expected_steps + 16);
         cpu_res_ns_ = cpu_clock_resolution_ns();
+        // Test-only: FLEET_TEST_CPU_RES_NS=N stands for the measured resolution (a tick CPU
+        // clock where the kernel's is precise).
+        if (const char* res = std::getenv("FLEET_TEST_CPU_RES_NS"); res != nullptr && res[0] != '\0')
+            cpu_res_ns_ = std::strtoull(res, nullptr, 10);
     }
 
     /// The smallest increment of CLOCK_THREAD_CPUTIME_ID seen while spinning on it (the
@@ -64,6 +69,12 @@ public:
         std::uint8_t inst = 0;
         return can::decode(frame, s, inst) == can::CodecStatus::Ok ? static_cast<long>(s.tick) : -1;
     }
+
+    /// The CPU clock's resolution measured at construction (0: unknown, or nothing recorded).
+    hal::TimeNs cpu_res_ns() const { return cpu_res_ns_; }
+    /// A CPU clock that counts scheduler ticks (User-Mode Linux's): records on it are reported,
+    /// not judged (tools/timing/README.md).
+    bool tick_cpu_clock() const { return cpu_res_ns_ >= hal::kNsPerMs; }
 
     /// Judged on CPU time (lockstep) or on the wall clock against the deadline (real time).
     bool judged_on_cpu() const { return std::strcmp(mode_, "realtime") != 0; }

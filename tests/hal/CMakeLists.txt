@@ -1,5 +1,5 @@
 # HAL implementations: loopback bus semantics (priority, filters, bit timing,
-# determinism, no allocation) and the Linux clock/SocketCAN error paths.
+# determinism, no allocation) and the Linux clocks/SocketCAN error paths.
 fleet_add_cpputest(test_hal_loopback LABEL hal
     SOURCES
         test_sim_clock.cpp
@@ -12,6 +12,7 @@ fleet_add_cpputest(test_hal_loopback LABEL hal
 fleet_add_cpputest(test_hal_linux LABEL hal
     SOURCES
         test_posix_clock.cpp
+        test_tsc_clock.cpp
         test_socketcan_error.cpp
         test_socketcan_filter.cpp
         test_socketcan_port.cpp

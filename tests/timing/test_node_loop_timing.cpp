@@ -237,3 +237,32 @@ TEST(NodeLoopTiming, TheFirmwaresStepClockReadsTheRecordsInterval) {
         if (k % 3 == 2) CHECK(last[k] == rows[k].cpu_end);
     }
 }
+
+// On a CPU clock that counts scheduler ticks (User-Mode Linux's: its records are reported, not
+// judged) a lockstep step starts on the CPU clock where the last one ended: one system call a
+// step fewer. FLEET_TEST_CPU_RES_NS stands for such a clock's measured resolution. On the
+// precise clock each step reads its own start.
+TEST(NodeLoopTiming, OnATickCpuClockAStepStartsWhereTheLastEnded) {
+    const std::string dir = kOut + "/tick_clock";
+    std::system(("rm -rf " + dir + " && mkdir -p " + dir + "/records").c_str());
+    setenv("FLEET_TEST_CPU_RES_NS", "10000000", 1);
+    record_steps(dir + "/records/ugv_2.csv", "");
+    unsetenv("FLEET_TEST_CPU_RES_NS");
+    std::vector<std::string> header;
+    const std::vector<Row> rows = read_rows(dir + "/records/ugv_2.csv", header);
+    CHECK(header.at(1).find(" cpu_res_ns=10000000 ") != std::string::npos);
+    LONGS_EQUAL(kSteps, rows.size());
+    for (std::size_t k = 1; k < rows.size(); ++k) UNSIGNED_LONGS_EQUAL(rows[k - 1].cpu_end, rows[k].cpu_start);
+    std::string out;
+    LONGS_EQUAL_TEXT(0, run_report(dir + "/records", dir + "/report", out), out.c_str());
+    CHECK_TEXT(out.find("judged on nothing") != std::string::npos, out.c_str());
+
+    // The precise clock: the handling between steps (a frame each) shows between one step's end
+    // and the next one's start.
+    record_steps(dir + "/precise.csv", "");
+    header.clear();
+    const std::vector<Row> precise = read_rows(dir + "/precise.csv", header);
+    int own_starts = 0;
+    for (std::size_t k = 1; k < precise.size(); ++k) own_starts += precise[k].cpu_start > precise[k - 1].cpu_end ? 1 : 0;
+    CHECK_TEXT(own_starts > 0, "every step started where the last ended on the precise clock");
+}
