@@ -86,12 +86,12 @@ public:
         // Wall clock read outside the CPU clock: the wall interval encloses the CPU interval.
         // The firmware's own step clock (step_clock()) shares the reads of the clock it is:
         // the start in either mode, the end in lockstep (in real time the wall end must come
-        // after the CPU end). On a CPU clock that counts scheduler ticks (User-Mode Linux's,
-        // whose records are reported, not judged) a lockstep step starts on the CPU clock
-        // where the last one ended: one system call fewer per step, and the interval then
-        // holds the frames' handling before the step too.
+        // after the CPU end). On a CPU clock whose records are reported, not judged (one that
+        // counts scheduler ticks, as User-Mode Linux's, or of unknown resolution) a lockstep
+        // step starts on the CPU clock where the last one ended: one system call fewer per
+        // step, and the interval then holds the frames' handling before the step too.
         const hal::TimeNs start = realtime_ ? step_clock_.begin_step() : clock_.now_ns();
-        const bool cpu_from_last = !realtime_ && released_ && timing_.tick_cpu_clock();
+        const bool cpu_from_last = !realtime_ && released_ && timing_.cpu_clock_not_judged();
         const hal::TimeNs cpu_start = realtime_        ? cpu_clock_.now_ns()
                                       : cpu_from_last ? step_clock_.begin_step_at(last_cpu_end_ns_)
                                                       : step_clock_.begin_step();

@@ -72,9 +72,10 @@ public:
 
     /// The CPU clock's resolution measured at construction (0: unknown, or nothing recorded).
     hal::TimeNs cpu_res_ns() const { return cpu_res_ns_; }
-    /// A CPU clock that counts scheduler ticks (User-Mode Linux's): records on it are reported,
-    /// not judged (tools/timing/README.md).
-    bool tick_cpu_clock() const { return cpu_res_ns_ >= hal::kNsPerMs; }
+    /// Records are written and their CPU clock counts scheduler ticks (User-Mode Linux's) or
+    /// was not seen to advance (resolution 0): the report does not judge them
+    /// (tools/timing/README.md).
+    bool cpu_clock_not_judged() const { return !path_.empty() && (cpu_res_ns_ == 0 || cpu_res_ns_ >= hal::kNsPerMs); }
 
     /// Judged on CPU time (lockstep) or on the wall clock against the deadline (real time).
     bool judged_on_cpu() const { return std::strcmp(mode_, "realtime") != 0; }
