@@ -34,11 +34,12 @@ public:
           rt_mode_(std::move(rt_mode)) {
         if (path_.empty()) return;
         rows_.reserve(expected_steps + 16);
-        cpu_res_ns_ = cpu_clock_resolution_ns();
         // Test-only: FLEET_TEST_CPU_RES_NS=N stands for the measured resolution (a tick CPU
         // clock where the kernel's is precise).
         if (const char* res = std::getenv("FLEET_TEST_CPU_RES_NS"); res != nullptr && res[0] != '\0')
             cpu_res_ns_ = std::strtoull(res, nullptr, 10);
+        else
+            cpu_res_ns_ = cpu_clock_resolution_ns();
     }
 
     /// The smallest increment of CLOCK_THREAD_CPUTIME_ID seen while spinning on it (the
