@@ -22,7 +22,7 @@ public:
     /// A read costing more than this is a system call (a vDSO read costs ~20 ns).
     static constexpr hal::TimeNs kSyscallNs = 1000;
 
-    explicit MissionWallClock(bool realtime) {
+    explicit MissionWallClock(bool realtime) : realtime_(realtime) {
         read_ns_ = clock_read_ns();
         if (!realtime && read_ns_ > kSyscallNs && hal::lnx::TscClock::available()) tsc_ = std::make_unique<hal::lnx::TscClock>();
     }
@@ -35,8 +35,10 @@ public:
 
     /// One line for the process's log: which clock, and why.
     void describe(const char* who) const {
-        std::fprintf(stderr, "%s: wall clock %s (a clock_gettime costs %llu ns here)\n", who,
-                     uses_counter() ? "from the time-stamp counter" : "clock_gettime",
+        const char* what = uses_counter() ? "the time-stamp counter, lockstep"
+                           : realtime_    ? "clock_gettime, real time"
+                                          : "clock_gettime";
+        std::fprintf(stderr, "%s: wall clock from %s (one clock_gettime costs %llu ns here)\n", who, what,
                      static_cast<unsigned long long>(read_ns_));
     }
 
@@ -57,6 +59,7 @@ private:
     hal::lnx::PosixClock posix_;
     std::unique_ptr<hal::lnx::TscClock> tsc_;
     hal::TimeNs read_ns_ = 0;
+    bool realtime_ = false;
 };
 
 }  // namespace fleet::sim
