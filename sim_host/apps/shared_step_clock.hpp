@@ -30,14 +30,9 @@ public:
     }
 
     /// The step's start: one read, which the firmware's first read of the step returns.
-    hal::TimeNs begin_step() {
-        last_ns_ = source_.now_ns();
-        primed_ = true;
-        reads_ = 0;
-        return last_ns_;
-    }
-    /// The step's start without a read: t, a reading of this clock taken since the last step
-    /// (the last step's end), which the firmware's first read of the step returns.
+    hal::TimeNs begin_step() { return begin_step_at(source_.now_ns()); }
+    /// The step's start without a read: t, a reading of this clock already taken (the last
+    /// step's end), which the firmware's first read of the step returns.
     hal::TimeNs begin_step_at(hal::TimeNs t) {
         last_ns_ = t;
         primed_ = true;
