@@ -9,6 +9,7 @@
 #include <string>
 
 #include "apps/cli_args.hpp"
+#include "apps/kill_at_tick.hpp"
 #include "apps/process_control.hpp"
 #include "apps/realtime.hpp"
 #include "apps/shared_step_clock.hpp"
@@ -31,7 +32,8 @@ public:
           realtime_(realtime_requested(args)), rt_mode_(realtime_ ? enter_realtime() : "none"),
           timing_(args.get("--timing"), role, index, period_ns_, realtime_ ? "realtime" : "lockstep", rt_mode_,
                   static_cast<std::size_t>(s.t_f_s * 1000.0 / s.tick_period_ms) + 2),
-          step_clock_(realtime_ ? clock_ : static_cast<const hal::Clock&>(cpu_clock_)), slow_step_(role, index) {
+          step_clock_(realtime_ ? clock_ : static_cast<const hal::Clock&>(cpu_clock_)), slow_step_(role, index),
+          kill_at_tick_(role, index) {
         if (realtime_) std::fprintf(stderr, "%s %ld: real-time mode %s\n", role_, index_, rt_mode_.c_str());
     }
 
@@ -76,6 +78,7 @@ public:
     template <class OnFrame>
     void step(const hal::CanFrame& f, OnFrame&& on_frame) {
         const long tick = StepTimingLog::sync_tick(f);
+        if (tick >= 0) kill_at_tick_.kill_if(tick);  // test-only (FLEET_TEST_KILL_AT_TICK); idle otherwise
         // Not a SYNC, or one whose tick does not advance (a copy, a replay: the node's SyncGate
         // refuses it and no step runs): no record.
         if (tick < 0 || (released_ && tick <= last_tick_)) {
@@ -137,6 +140,7 @@ private:
     ThreadCpuClock cpu_clock_;
     SharedStepClock step_clock_;
     SlowStepInjection slow_step_;  // test-only (FLEET_TEST_SLOW_STEP); idle otherwise
+    KillAtTickInjection kill_at_tick_;  // test-only (FLEET_TEST_KILL_AT_TICK); idle otherwise
     bool released_ = false;
     hal::TimeNs first_release_ns_ = 0;
     long first_tick_ = 0;

@@ -8,7 +8,7 @@
 #       the timing report finds no failure (exit 0: lockstep steps are judged on CPU time,
 #       or not at all on a clock that counts scheduler ticks, as User-Mode Linux's does).
 #   run_vcan_mission.sh node-killed BIN_DIR SCENARIO WORK
-#       UAV node 1 is killed 3 s in: the simulator counts its missing frames, declares it
+#       UAV node 1 dies at tick 100: the simulator counts its missing frames, declares it
 #       lost, stops its vehicle; the monitor reports the verdicts as unknown; the run
 #       still ends and writes every output.
 set -uo pipefail
@@ -56,9 +56,10 @@ PY
     echo "timing: $(ls "$work/vcan/timing" | wc -l) record files, well formed: $(head -3 "$work/timing_report/report.md" | tail -1)"
     ;;
 node-killed)
-    # Killed 1 s after the nodes are up: in coverage (ci_small's 600 coverage ticks take 2.7 s at
-    # the fastest lockstep seen, 4.5 ms a tick), where phi2 needs the UAV's centroids.
-    "$root/tools/mission_on_bus" "$bin" "$scenario" "$work/vcan" vcan0 --kill-uav 1 --at-s 1 > "$work/sim.out" 2>&1
+    # Dies at the SYNC of tick 100 (10 s in), in coverage (ci_small's 600 ticks), where phi2 needs
+    # the UAV's centroids: a mission time, not a wall time (a kill 1 s after the start landed
+    # after phi2 was decided once the lockstep ran at under 1.7 ms a tick).
+    "$root/tools/mission_on_bus" "$bin" "$scenario" "$work/vcan" vcan0 --kill-uav 1 --at-tick 100 > "$work/sim.out" 2>&1
     rc=$?
     cat "$work/sim.out"
     [ $rc -eq 4 ] || { echo "FAIL: the run did not end as degraded (exit 4), got $rc"; exit 1; }

@@ -3,6 +3,9 @@
 // a clean run passes, and one step made to burn 250 ms of CPU (FLEET_TEST_SLOW_STEP, the
 // test-only delay, 2.5 periods) is flagged with exit 1 and named, however fast the machine.
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <cstdint>
 #include <cstdio>
@@ -265,4 +268,55 @@ TEST(NodeLoopTiming, OnATickCpuClockAStepStartsWhereTheLastEnded) {
     int own_starts = 0;
     for (std::size_t k = 1; k < precise.size(); ++k) own_starts += precise[k].cpu_start > precise[k - 1].cpu_end ? 1 : 0;
     CHECK_TEXT(own_starts > 0, "every step started where the last ended on the precise clock");
+}
+
+namespace {
+/// Forks a child that steps SYNC ticks 7..19 of node ugv 2 through a NodeLoop with
+/// FLEET_TEST_KILL_AT_TICK set to `kill` and writes each tick it stepped to a pipe; returns the
+/// child's wait status, the ticks it stepped in `stepped`.
+int run_child(const char* kill, std::vector<long>& stepped) {
+    int fd[2];
+    CHECK_EQUAL(0, pipe(fd));
+    const pid_t pid = fork();
+    if (pid == 0) {
+        close(fd[0]);
+        setenv("FLEET_TEST_KILL_AT_TICK", kill, 1);
+        char* argv[] = {const_cast<char*>("test"), nullptr};
+        const sim::CliArgs args(1, argv);
+        sim::Scenario s;
+        const hal::lnx::PosixClock clock;
+        sim::NodeLoop loop(args, s, "ugv", 2, clock);
+        for (std::uint32_t tick = 7; tick < 20; ++tick) {
+            loop.step(sync_frame(tick), [&] {
+                const long t = tick;
+                if (write(fd[1], &t, sizeof t) != static_cast<ssize_t>(sizeof t)) _exit(3);
+            });
+        }
+        _exit(0);
+    }
+    close(fd[1]);
+    long t = 0;
+    while (read(fd[0], &t, sizeof t) == static_cast<ssize_t>(sizeof t)) stepped.push_back(t);
+    close(fd[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return status;
+}
+}  // namespace
+
+// FLEET_TEST_KILL_AT_TICK (test-only, kill_at_tick.hpp): the node dies by SIGKILL at the SYNC of
+// that tick, before stepping it, whatever the speed of the run; a request for another node or a
+// malformed one changes nothing.
+TEST(NodeLoopTiming, ANodeAskedToDieAtATickDiesThereBeforeItsStep) {
+    std::vector<long> stepped;
+    const int status = run_child("ugv:2:12", stepped);
+    CHECK(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+    LONGS_EQUAL(5, stepped.size());  // ticks 7..11
+    LONGS_EQUAL(11, stepped.back());
+    for (const char* other : {"ugv:3:12", "uav:2:12", "ugv:2", "ugv:2:x", "ugv:2:12t", "ugv:-1:12"}) {
+        stepped.clear();
+        const int st = run_child(other, stepped);
+        CHECK_TEXT(WIFEXITED(st) && WEXITSTATUS(st) == 0, other);
+        LONGS_EQUAL_TEXT(13, stepped.size(), other);  // every tick stepped
+    }
 }
