@@ -47,14 +47,40 @@ inline std::uint32_t annulus_bits(const float* x, const float* y, std::uint16_t 
     return hit;
 }
 
-// annulus_bits' word (m <= 32) for each of w centres, c[i] (or the fixed point (fx, fy) when
-// the centre does not move), without the squares: the same tests, so the same bits.
+// Where a pair pass measures each centre's annulus from and which candidate slot it excludes,
+// found once per call when they do not move with the outer variable cv (a fixed point, an
+// enclosing variable). Without a distance condition dist() is measured from the outer variable.
+struct PairAnchor {
+    bool centre_moves;
+    float fx = 0.0f, fy = 0.0f;  ///< the fixed centre
+    bool except_moves;
+    int except_fixed;  ///< the excluded slot when it does not move (-1: none)
+
+    PairAnchor(const Domain& d, std::uint8_t cv, const LocRef* env, const Snapshot& snap, const SlotLayout& layout)
+        : centre_moves(d.centre == CentreKind::None || (d.centre == CentreKind::Var && d.centre_var == cv)),
+          except_moves(d.except_var == cv),
+          except_fixed(d.except_var != kNoVar && !except_moves ? layout.slot_of(env[d.except_var]) : -1) {
+        if (!centre_moves) domain_centre(d, env, snap, fx, fy);
+    }
+    /// The annulus's centre for outer location c.
+    void centre(const Location& c, float& cx, float& cy) const {
+        cx = centre_moves ? c.x_m : fx;
+        cy = centre_moves ? c.y_m : fy;
+    }
+    /// The excluded candidate slot for outer location (t, i), -1 for none.
+    int except(const SlotLayout& layout, LocType t, AgentIndex i) const {
+        return except_moves ? layout.slot_of(LocRef{t, i}) : except_fixed;
+    }
+};
+
+// annulus_bits' word (m <= 32) for each of w centres c[i], without the squares: the same
+// tests, so the same bits.
 inline void annulus_words(const float* x, const float* y, std::uint16_t m, const Location* c, std::uint32_t w,
-                          bool centre_moves, float fx, float fy, float d1_sq, float d2_sq, std::uint32_t* words) {
+                          const PairAnchor& anchor, float d1_sq, float d2_sq, std::uint32_t* words) {
     float q[32];
     for (std::uint32_t i = 0; i < w; ++i) {
-        const float cx = centre_moves ? c[i].x_m : fx;
-        const float cy = centre_moves ? c[i].y_m : fy;
+        float cx, cy;
+        anchor.centre(c[i], cx, cy);
         words[i] = annulus_bits(x, y, m, cx, cy, d1_sq, d2_sq, q);
     }
 }
@@ -133,6 +159,18 @@ struct InnerFold {
     bool is_max;
     float id;     ///< the extremum's identity
     ExprRef body;
+
+    /// A centre's inner value from its members' extremum `ext` (summed: their sum and count):
+    /// the C^op's extremum itself, or the A^op's robustness against its threshold c.
+    float finish(const Node& inner, float ext, float sum, std::uint16_t count, float c) const {
+        if (!agg) return ext;
+        AggregateAcc a;
+        a.min = is_max ? kPosInf : ext;
+        a.max = is_max ? ext : kNegInf;
+        a.sum = sum;
+        a.n = count;
+        return aggregate_robustness(aop, inner.ge, a, c);
+    }
 };
 
 inline InnerFold inner_fold(const CompiledSpec& spec, const Node& inner) {
@@ -181,16 +219,7 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
     std::uint16_t count = 0;
     const auto finish_to = [&](SlotIndex upto) {  // completes slots [cur, upto)
         for (; cur < upto; ++cur) {
-            if (f.agg) {
-                AggregateAcc a;
-                a.min = f.is_max ? kPosInf : r;
-                a.max = f.is_max ? r : kNegInf;
-                a.sum = sum;
-                a.n = count;
-                values[cur].f = aggregate_robustness(f.aop, inner.ge, a, values[cur].f);
-            } else {
-                values[cur].f = r;
-            }
+            values[cur].f = f.finish(inner, r, sum, count, values[cur].f);
             r = f.id;
             sum = 0.0f;
             count = 0;
@@ -253,21 +282,13 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
 
     if (f.agg) centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
 
-    // What does not change from centre to centre, found once per call: the annulus's centre
-    // when it is not the outer variable (a fixed point, an enclosing variable), the excluded
-    // slot when `except` names an enclosing variable. Without a distance condition dist() is
-    // measured from the outer variable.
-    const bool centre_moves = !centred || (d.centre == CentreKind::Var && d.centre_var == cv);
-    float fx = 0.0f, fy = 0.0f;
-    if (!centre_moves) domain_centre(d, env, snap, fx, fy);
-    const bool except_moves = d.except_var == cv;
-    const int except_fixed = d.except_var != kNoVar && !except_moves ? layout.slot_of(env[d.except_var]) : -1;
+    const PairAnchor anchor(d, cv, env, snap, layout);
 
     // One centre's members queued (false: a value was NaN).
     const auto visit = [&](const Location* c, AgentIndex i, LocType t, SlotIndex slot) -> bool {
-        const float cx = centre_moves ? c->x_m : fx;
-        const float cy = centre_moves ? c->y_m : fy;
-        const int except = except_moves ? layout.slot_of(LocRef{t, i}) : except_fixed;
+        float cx, cy;
+        anchor.centre(*c, cx, cy);
+        const int except = anchor.except(layout, t, i);
         for (std::uint16_t j0 = 0; j0 < padded; j0 = static_cast<std::uint16_t>(j0 + 32u)) {
             // Up to 32 candidates tested without a branch, four lanes at a time (in_annulus's
             // operations, README §1.4), then only the members visited.
@@ -302,7 +323,7 @@ bool InstantEval::eval_pairs(std::uint16_t n, LocRef* env, const Snapshot& snap,
             std::uint32_t words[kBlock];
             for (std::uint32_t i0 = 0; i0 < ocount; i0 += kBlock) {
                 const std::uint32_t w = ocount - i0 < kBlock ? ocount - i0 : kBlock;
-                annulus_words(px, py, padded, cbase + i0, w, centre_moves, fx, fy, d1_sq, d2_sq, words);
+                annulus_words(px, py, padded, cbase + i0, w, anchor, d1_sq, d2_sq, words);
                 for (std::uint32_t b = 0; b < w; ++b) {
                     if (words[b] == 0) continue;
                     const AgentIndex i = static_cast<AgentIndex>(i0 + b);
@@ -368,16 +389,8 @@ bool InstantEval::eval_product(std::uint16_t n, LocRef* env, const Snapshot& sna
                 }
             }
             for (std::uint8_t j = 0; j < w; ++j, ++s) {  // as eval_pairs' finish_to
-                if (f.agg) {
-                    AggregateAcc a;
-                    a.min = f.is_max || f.summed ? kPosInf : acc[j];
-                    a.max = f.is_max ? acc[j] : kNegInf;
-                    a.sum = f.summed ? acc[j] : 0.0f;
-                    a.n = f.summed ? members : 0;
-                    values[s].f = aggregate_robustness(f.aop, inner.ge, a, values[s].f);
-                } else {
-                    values[s].f = acc[j];
-                }
+                values[s].f = f.summed ? f.finish(inner, f.id, acc[j], members, values[s].f)
+                                       : f.finish(inner, acc[j], 0.0f, 0, values[s].f);
             }
         }
     }
@@ -408,9 +421,7 @@ float InstantEval::eval_nearest(std::uint16_t n, LocRef* env, const Snapshot& sn
     const SlotLayout& outer = layouts_[n];
     const SlotLayout& layout = layouts_[node.child[0]];
     const Domain& d = inner.domain;
-    const AggOp op = static_cast<AggOp>(inner.op);
-    const bool is_max = op == AggOp::Max;
-    const float id = is_max ? kNegInf : kPosInf;
+    const InnerFold f = inner_fold(*spec_, inner);  // an A^min or A^max (nearest_pairs())
     const bool centred = d.centre != CentreKind::None;  // none: [0, inf] around the outer location
     const float d1_sq = centred ? d.d1_m * d.d1_m : 0.0f;
     const float d2_sq = centred ? d.d2_m * d.d2_m : kPosInf;
@@ -432,12 +443,7 @@ float InstantEval::eval_nearest(std::uint16_t n, LocRef* env, const Snapshot& sn
     for (std::uint16_t j = nc; j < padded; ++j) px[j] = py[j] = std::numeric_limits<float>::quiet_NaN();
     centre_thresholds(*spec_, inner.expr2, outer, snap, env, cv, values);
 
-    // As in eval_pairs: the centre and the excluded slot found once when they do not move.
-    const bool centre_moves = !centred || (d.centre == CentreKind::Var && d.centre_var == cv);
-    float fx = 0.0f, fy = 0.0f;
-    if (!centre_moves) domain_centre(d, env, snap, fx, fy);
-    const bool except_moves = d.except_var == cv;
-    const int except_fixed = d.except_var != kNoVar && !except_moves ? layout.slot_of(env[d.except_var]) : -1;
+    const PairAnchor anchor(d, cv, env, snap, layout);
 
     SlotIndex s = 0;
     for (std::uint8_t ot = 0; ot < kTypeCount; ++ot) {
@@ -445,19 +451,16 @@ float InstantEval::eval_nearest(std::uint16_t n, LocRef* env, const Snapshot& sn
         const Location* const cbase = snap.of_type(t);
         const AgentIndex ocount = outer.count(t);
         for (AgentIndex i = 0; i < ocount; ++i, ++s) {
-            const float cx = centre_moves ? cbase[i].x_m : fx;
-            const float cy = centre_moves ? cbase[i].y_m : fy;
+            float cx, cy;
+            anchor.centre(cbase[i], cx, cy);
             // The excluded candidate is NaN for this centre: never a member, as the padding.
-            const int except = except_moves ? layout.slot_of(LocRef{t, i}) : except_fixed;
+            const int except = anchor.except(layout, t, i);
             const float kept_x = except >= 0 ? px[except] : 0.0f;
             if (except >= 0) px[except] = std::numeric_limits<float>::quiet_NaN();
-            const float q = nearest_square(is_max, px, py, padded, cx, cy, d1_sq, d2_sq);
+            const float q = nearest_square(f.is_max, px, py, padded, cx, cy, d1_sq, d2_sq);
             if (except >= 0) px[except] = kept_x;
-            const float r = q == id ? id : std::sqrt(q);  // none: the identity (sqrt(-inf) would be NaN)
-            AggregateAcc a;  // as eval_pairs completes a centre: only min or max is read
-            a.min = is_max ? kPosInf : r;
-            a.max = is_max ? r : kNegInf;
-            values[s].f = aggregate_robustness(op, inner.ge, a, values[s].f);
+            const float r = q == f.id ? f.id : std::sqrt(q);  // none: the identity (sqrt(-inf) would be NaN)
+            values[s].f = f.finish(inner, r, 0.0f, 0, values[s].f);  // as eval_pairs completes a centre
         }
     }
     return count_robustness(static_cast<CountOp>(node.op), node.param, values, s);

@@ -6,6 +6,7 @@
 #include <atomic>
 
 #include "hal/linux/posix_clock.hpp"
+#include "clock_checks.hpp"
 
 #include "CppUTest/TestHarness.h"
 
@@ -22,15 +23,7 @@ TEST_GROUP(PosixClock) {
     PosixClock clock;
 };
 
-TEST(PosixClock, NeverGoesBackwards) {
-    TimeNs previous = clock.now_ns();
-    CHECK(previous > 0);
-    for (int i = 0; i < 100000; ++i) {
-        const TimeNs now = clock.now_ns();
-        CHECK(now >= previous);
-        previous = now;
-    }
-}
+TEST(PosixClock, NeverGoesBackwards) { fleet::test::check_never_goes_backwards(clock); }
 
 TEST(PosixClock, SleepUntilReturnsNotBeforeTheDeadline) {
     const TimeNs deadline = clock.now_ns() + 2 * kNsPerMs;

@@ -6,6 +6,8 @@
 #include "hal/linux/posix_clock.hpp"
 #include "hal/linux/tsc_clock.hpp"
 
+#include "clock_checks.hpp"
+
 #include "CppUTest/TestHarness.h"
 
 using hal::kNsPerMs;
@@ -26,15 +28,7 @@ TEST(TscClock, UsesTheCounterExactlyWhereThereIsAnInvariantOne) {
     }
 }
 
-TEST(TscClock, NeverGoesBackwards) {
-    TimeNs previous = clock.now_ns();
-    CHECK(previous > 0);
-    for (int i = 0; i < 100000; ++i) {
-        const TimeNs now = clock.now_ns();
-        CHECK(now >= previous);
-        previous = now;
-    }
-}
+TEST(TscClock, NeverGoesBackwards) { fleet::test::check_never_goes_backwards(clock); }
 
 TEST(TscClock, StaysOnClockMonotonicAndReanchors) {
     // 2 ms: a few reads' brackets under User-Mode Linux (tens of us each) and then some. Reads

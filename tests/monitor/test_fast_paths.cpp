@@ -54,6 +54,23 @@ void check_same(const EngineRun& fast, const EngineRun& general, const std::stri
     }
 }
 
+/// `text` compiled and run over `trace` with the fast paths and without, in `mode`: the same
+/// outputs bit for bit (check_same); `label` names the run in a failure.
+void check_fast_equals_general(const CompiledSpec& spec, const std::string& text, const Trace& trace, EvalMode mode,
+                               const std::string& label) {
+    const EngineRun fast = run_engine(spec, trace, mode, true);
+    const EngineRun general = run_engine(spec, trace, mode, false);
+    CHECK_TEXT(fast.status == EngineStatus::Ok, text.c_str());
+    check_same(fast, general, label + (mode == EvalMode::Stream ? " stream\n" : " anchored\n") + text);
+}
+
+std::unique_ptr<CompiledSpec> compiled(const std::string& text) {
+    auto spec = std::make_unique<CompiledSpec>();
+    std::string err;
+    CHECK_TEXT(compile(text, 1.0f, *spec, err), (err + "\n" + text).c_str());
+    return spec;
+}
+
 // Counts large enough that a type's run spans several batches (8 on the firmware, 32 wide).
 constexpr int kBig = kMaxPerType >= 64 ? 70 : 20;
 
@@ -141,15 +158,9 @@ TEST(FastPaths, EqualGeneralPathsBitForBit) {
         } else {
             text = "formula phi = " + random_formula(rng, fs) + "\nformula psi = " + random_formula(rng, fs);
         }
-        auto spec = std::make_unique<CompiledSpec>();
-        std::string err;
-        CHECK_TEXT(compile(text, 1.0f, *spec, err), (err + "\n" + text).c_str());
+        const auto spec = compiled(text);
         for (EvalMode mode : {EvalMode::Stream, EvalMode::Anchored}) {
-            const EngineRun fast = run_engine(*spec, trace, mode, true);
-            const EngineRun general = run_engine(*spec, trace, mode, false);
-            CHECK_TEXT(fast.status == EngineStatus::Ok, text.c_str());
-            check_same(fast, general,
-                       "seed " + std::to_string(seed) + (mode == EvalMode::Stream ? " stream\n" : " anchored\n") + text);
+            check_fast_equals_general(*spec, text, trace, mode, "seed " + std::to_string(seed));
             ++runs;
         }
     }
@@ -178,13 +189,7 @@ TEST(FastPaths, PairPassesOverManyCentresEqualGeneralPaths) {
         ts.allow_empty_types = false;
         const Trace trace = random_trace(rng, ts);
         const std::string text = "formula phi = " + std::string(formulas[seed % 6]);
-        auto spec = std::make_unique<CompiledSpec>();
-        std::string err;
-        CHECK_TEXT(compile(text, 1.0f, *spec, err), (err + "\n" + text).c_str());
-        const EngineRun fast = run_engine(*spec, trace, EvalMode::Anchored, true);
-        const EngineRun general = run_engine(*spec, trace, EvalMode::Anchored, false);
-        CHECK_TEXT(fast.status == EngineStatus::Ok, text.c_str());
-        check_same(fast, general, "seed " + std::to_string(seed) + " anchored\n" + text);
+        check_fast_equals_general(*compiled(text), text, trace, EvalMode::Anchored, "seed " + std::to_string(seed));
         ++runs;
     }
     LONGS_EQUAL(30, runs);

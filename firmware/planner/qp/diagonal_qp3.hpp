@@ -78,7 +78,6 @@ private:
     bool h_diagonal_ = false;
     float h_cache_[9] = {};  ///< the H (bit for bit) the flags below belong to
     float inv_sqrt_h_[3] = {};  ///< 1 / sqrt(h_k): u = v / sqrt(h)
-    float neg_inv_sqrt_h_[3] = {};  ///< -1 / sqrt(h_k): v0 = -f / sqrt(h)
     int warm_rows_[3] = {};     ///< active rows of the last Optimal special-case solve
     int warm_count_ = 0;
     int warm_p_rows_ = -1;      ///< its p.rows: a different count means a different problem

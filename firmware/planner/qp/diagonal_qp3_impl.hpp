@@ -30,10 +30,7 @@ void DiagonalQp3<M>::set_h(const Eigen::Matrix<float, 3, 3>& H) {
     }
     h_diagonal_ = diagonal;
     if (diagonal)
-        for (int k = 0; k < 3; ++k) {
-            inv_sqrt_h_[k] = 1.0f / std::sqrt(H(k, k));
-            neg_inv_sqrt_h_[k] = -inv_sqrt_h_[k];
-        }
+        for (int k = 0; k < 3; ++k) inv_sqrt_h_[k] = 1.0f / std::sqrt(H(k, k));
 }
 
 template <int M>
@@ -81,7 +78,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
     if (bad != 0) return false;
     float probe = 0.0f;
     FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
-        w.v0[k] = p.f(k) * neg_inv_sqrt_h_[k];  // -f / sqrt(h)
+        w.v0[k] = -(p.f(k) * inv_sqrt_h_[k]);  // -f / sqrt(h)
         probe += w.v0[k] - w.v0[k];
         w.v[k] = w.v0[k];
         w.vmax = detail::max_f(w.vmax, std::fabs(w.v0[k]));

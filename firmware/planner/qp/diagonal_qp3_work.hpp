@@ -234,7 +234,8 @@ struct DiagonalQp3<M>::Work {
         row(i, m1);
         const float zz1 = zz0(i);
         if (!(zz1 > detail::kDepTol2)) return false;
-        const float t1 = -s[i] * inv_zz0(i, zz1);
+        const float inv_nn1 = inv_zz0(i, zz1);  // 1 / |n_1|^2, also for the next add
+        const float t1 = -s[i] * inv_nn1;
         FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) v[k] += t1 * m1[k];
         float lam1 = t1;
         tol[i] = detail::kInf;
@@ -245,7 +246,6 @@ struct DiagonalQp3<M>::Work {
         row(j, m2);
         float lam2;
         {
-            const float inv_nn1 = 1.0f / dot3(m1, m1);
             float p1[3], w[3];
             FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
             const float r1 = dot3(p1, m2);
@@ -310,8 +310,9 @@ struct DiagonalQp3<M>::Work {
         float m1[3], p1[3], dw[3];
         row(i, m1);
         it = 0;
-        if (!(dot3(m1, m1) > detail::kDepTol2)) return false;  // dependent (a zero row): left out
-        const float inv_nn1 = 1.0f / dot3(m1, m1);
+        const float nn1 = dot3(m1, m1);
+        if (!(nn1 > detail::kDepTol2)) return false;  // dependent (a zero row): left out
+        const float inv_nn1 = 1.0f / nn1;
         FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
         const float res = c[i] - dot3(m1, v0);
         FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) dw[k] = 0.0f + res * p1[k];
