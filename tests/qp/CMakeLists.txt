@@ -19,13 +19,15 @@ target_compile_options(test_qp_reference PRIVATE ${fleet_qp_test_options})
 
 # The solver: >= 10 000 seeded random QPs, degenerate and invalid inputs, warm start,
 # allocations, the UGV-shaped problem; and the special case against DenseQp on UGV-shaped
-# instances, nearly dependent rows included (test_qp_diagonal.cpp, group QpDiagonal).
+# instances, nearly dependent rows included (test_qp_diagonal.cpp, group QpDiagonal), and its
+# box solve against the same bounds as rows (test_qp_box.cpp, group QpDiagonalBox).
 fleet_add_cpputest(test_qp LABEL qp
-    SOURCES test_qp_random.cpp test_qp_degenerate.cpp test_qp_ugv.cpp test_qp_diagonal.cpp tested_qp.cpp
+    SOURCES test_qp_random.cpp test_qp_degenerate.cpp test_qp_ugv.cpp test_qp_diagonal.cpp test_qp_box.cpp tested_qp.cpp
     LIBS fleet_qp_reference fleet_firmware
     ARGS -xg QpDiagonal)
 target_compile_options(test_qp PRIVATE ${fleet_qp_test_options})
-# test_qp: the battery on DenseQp (QpDiagonal left out: it runs once, below).
+# test_qp: the battery on DenseQp (QpDiagonal and QpDiagonalBox, matched by -xg's substring,
+# left out: they run once, below).
 set_tests_properties(test_qp PROPERTIES ENVIRONMENT FLEET_QP_TESTED=dense)
 # The same binary, the battery on DiagonalQp3 wherever N = 3 (tested_qp.hpp), and QpDiagonal.
 add_test(NAME test_qp_diagonal COMMAND test_qp)

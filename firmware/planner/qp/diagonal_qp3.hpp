@@ -10,15 +10,38 @@
 // or three rows: a plane, the line of two planes (a cross product) or their vertex (Cramer's
 // rule). Everything else (H not diagonal, invalid input, infeasible rows, the iteration
 // bound) goes to DenseQp<3, M>, so the status and the fallback u are the general solver's.
-// README.md in this folder has the method, the tolerances and the measured figures.
+//
+// Bounds lo <= u <= hi (QpBoxProblem3: the UGV's velocity and rate boxes, delta >= 0) are
+// coordinate planes in v, unit normals +-e_k: no scaling, and their slacks are v_k - c; they
+// take part in the active set like any row. Their fallback is DenseQp<3, M + 6> with the
+// finite bounds as rows. README.md in this folder has the method, the tolerances and the
+// measured figures.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
 #include "dense_qp.hpp"
 
 namespace fleet::planner::qp {
+
+/// A QpProblem<3, M> with bounds on the variables besides its rows: lo_k <= u_k <= hi_k, -inf /
+/// +inf where there is none.
+template <int M>
+struct QpBoxProblem3 : QpProblem<3, M> {
+    Eigen::Matrix<float, 3, 1> lo = Eigen::Matrix<float, 3, 1>::Constant(-std::numeric_limits<float>::infinity());
+    Eigen::Matrix<float, 3, 1> hi = Eigen::Matrix<float, 3, 1>::Constant(std::numeric_limits<float>::infinity());
+};
+
+/// QpSolution<3, M> with the bounds' multipliers: lambda and active_mask are the rows',
+/// active_count and iterations count bounds too.
+template <int M>
+struct QpBoxSolution3 : QpSolution<3, M> {
+    Eigen::Matrix<float, 3, 1> lambda_lo = Eigen::Matrix<float, 3, 1>::Zero();  ///< >= 0, of u_k >= lo_k
+    Eigen::Matrix<float, 3, 1> lambda_hi = Eigen::Matrix<float, 3, 1>::Zero();  ///< >= 0, of u_k <= hi_k
+    std::uint8_t bound_mask = 0;  ///< bit k: u_k = lo_k active; bit 3 + k: u_k = hi_k active
+};
 
 /// Which solver produced the last result.
 enum class QpPath : std::uint8_t {
@@ -35,18 +58,22 @@ public:
     /// Same contract as DenseQp<3, M>::solve. Warm-starts from the previous Optimal solve's
     /// active set when `warm_start` and p has the same rows count.
     QpStatus solve(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start = true);
+    /// The same with bounds (M <= 26). Invalid input includes a NaN bound and lo_k = +inf or
+    /// hi_k = -inf (an infinite row); lo_k > hi_k is infeasible. The fallback is DenseQp<3, M + 6>.
+    QpStatus solve(const QpBoxProblem3<M>& p, QpBoxSolution3<M>& out, bool warm_start = true);
 
     /// Forgets the warm-start set (of both paths).
     void reset() {
         warm_count_ = 0;
         general_.reset();
+        general_box_.reset();
     }
 
     /// Checks H ahead of the first solve (and factors it for the general path); false when H
     /// is not positive definite.
     bool prepare(const Eigen::Matrix<float, 3, 3>& H) {
         set_h(H);
-        return general_.prepare(H);
+        return general_.prepare(H) && general_box_.prepare(H);
     }
 
     /// Cold solves, and warm ones from a single row, run a straight-line path first (the
@@ -63,24 +90,41 @@ public:
 
 private:
     static constexpr std::size_t kMs = static_cast<std::size_t>(M > 0 ? M : 1);
+    /// The box fallback's rows: the general rows and one per finite bound.
+    static constexpr int kBoxRows = M + 6 <= 32 ? M + 6 : 32;
     struct Work;  // one solve's scaled rows and active set (diagonal_qp3_work.hpp)
+    /// A box solve's lo and hi (3 each, in u); null for a solve without bounds.
+    struct Bounds {
+        const float* lo;
+        const float* hi;
+    };
 
     /// Takes H when it is bit-for-bit new: diagonal with finite positive entries, or not.
     void set_h(const Eigen::Matrix<float, 3, 3>& H);
     /// The special case; false when it does not apply or cannot certify an optimum.
-    bool solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start);
-    /// Writes out from the work's active set (and keeps it for a warm start); false when the
-    /// result is not finite.
-    bool report(const Work& w, int it, int rows, QpSolution<3, M>& out);
+    /// `box_out` is out itself in a box solve (its bound fields written too), null otherwise.
+    bool solve_diagonal(const QpProblem<3, M>& p, Bounds box, QpSolution<3, M>& out, QpBoxSolution3<M>* box_out,
+                        bool warm_start);
+    /// Writes out (and box_out's bound fields) from the work's active set and keeps it for a
+    /// warm start; false when the result is not finite.
+    bool report(const Work& w, int it, int rows, QpSolution<3, M>& out, QpBoxSolution3<M>* box_out);
+    /// The box solve's fallback: DenseQp<3, M + 6> with the finite (or NaN) bounds as rows.
+    QpStatus solve_box_general(const QpBoxProblem3<M>& p, QpBoxSolution3<M>& out, bool warm_start);
 
     DenseQp<3, M> general_;
+    DenseQp<3, kBoxRows> general_box_;
+    QpProblem<3, kBoxRows> box_rows_;  ///< the fallback's problem (built there only)
+    QpSolution<3, kBoxRows> box_out_;
+    int box_row_of_[6] = {};           ///< its row of bound k (lo 0..2, hi 3..5), -1: none
     bool h_cached_ = false;
     bool h_diagonal_ = false;
     float h_cache_[9] = {};  ///< the H (bit for bit) the flags below belong to
     float inv_sqrt_h_[3] = {};  ///< 1 / sqrt(h_k): u = v / sqrt(h)
+    float sqrt_h_[3] = {};      ///< sqrt(h_k): a bound lo_k on u_k is lo_k sqrt(h_k) on v_k
     int warm_rows_[3] = {};     ///< active rows of the last Optimal special-case solve
     int warm_count_ = 0;
     int warm_p_rows_ = -1;      ///< its p.rows: a different count means a different problem
+    bool warm_boxed_ = false;   ///< whether it was a box solve (a plain solve has no bounds)
     QpPath last_path_ = QpPath::General;
     std::uint32_t general_solves_ = 0;
     bool straight_line_ = true;

@@ -30,11 +30,15 @@ void DiagonalQp3<M>::set_h(const Eigen::Matrix<float, 3, 3>& H) {
     }
     h_diagonal_ = diagonal;
     if (diagonal)
-        for (int k = 0; k < 3; ++k) inv_sqrt_h_[k] = 1.0f / std::sqrt(H(k, k));
+        for (int k = 0; k < 3; ++k) {
+            sqrt_h_[k] = std::sqrt(H(k, k));
+            inv_sqrt_h_[k] = 1.0f / sqrt_h_[k];
+        }
 }
 
 template <int M>
-bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start) {
+bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, Bounds box, QpSolution<3, M>& out,
+                                     QpBoxSolution3<M>* box_out, bool warm_start) {
     using namespace diagonal_detail;
     const int rows = p.rows;
     if (rows < 0 || rows > M) return false;
@@ -76,6 +80,8 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
         w.tol[i] = masked(detail::kFeasTol * std::fabs(ci), keep) + masked(detail::kInf, ~keep);
     }
     if (bad != 0) return false;
+    const bool boxed = box.lo != nullptr;
+    if (boxed && w.set_bounds(box.lo, box.hi, sqrt_h_)) return false;
     float probe = 0.0f;
     FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
         w.v0[k] = -(p.f(k) * inv_sqrt_h_[k]);  // -f / sqrt(h)
@@ -86,9 +92,10 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
     if (!(probe == 0.0f)) return false;
 
     int it = 0;
-    const bool warm = warm_start && warm_p_rows_ == rows && warm_count_ > 0;
+    const int it_max = boxed ? DenseQp<3, kBoxRows>::kMaxIterations : kMaxIterations;
+    const bool warm = warm_start && warm_p_rows_ == rows && warm_count_ > 0 && warm_boxed_ == boxed;
     if (!warm && straight_line_ && w.straight_line(it)) {
-        if (!report(w, it, rows, out)) return false;
+        if (!report(w, it, rows, out, box_out)) return false;
         ++straight_line_solves_;
         return true;
     }
@@ -97,7 +104,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
     // (the UGV's common case) in straight-line code.
     if (warm && warm_count_ == 1 && straight_line_) {
         if (w.warm_line(warm_rows_[0], it)) {
-            if (!report(w, it, rows, out)) return false;
+            if (!report(w, it, rows, out, box_out)) return false;
             ++straight_line_solves_;
             return true;
         }
@@ -107,7 +114,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
             float m[3], z[3], r[3], zz;
             w.row(i, m);
             w.direction(m, z, zz, r);
-            if (zz > detail::kDepTol2) w.add(i, 0.0f);
+            if (zz > detail::kDepTol2 && w.c[i] > -detail::kInf) w.add(i, 0.0f);  // not a bound now absent
         }
         while (w.q > 0) {
             const int worst = w.equality_optimum();
@@ -133,7 +140,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
             float s_pick = w.s[pick];
             float lam_p = 0.0f;
             for (;;) {
-                if (it >= kMaxIterations) return false;
+                if (it >= it_max) return false;
                 float z[3], r[3], zz;
                 w.direction(m, z, zz, r);
                 const bool dependent = !(zz > detail::kDepTol2);
@@ -171,22 +178,31 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, QpSolution<3, M>& 
         ++refines;
     }
 
-    return report(w, it, rows, out);
+    return report(w, it, rows, out, box_out);
 }
 
 template <int M>
-FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows, QpSolution<3, M>& out) {
+FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows, QpSolution<3, M>& out,
+                                                 QpBoxSolution3<M>* box_out) {
     // Written as it is computed; a non-finite result (float overflow on extreme finite data)
     // then goes to the general solver, which writes every field of out again and says so.
     out.lambda.setZero();
     std::uint32_t mask = 0;
+    unsigned bound_mask = 0;
+    float bound_lambda[6] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
     float probe = 0.0f;
     for (int j = 0; j < w.q; ++j) {
         const int i = w.act[j];
         const float l = w.lam[j] * w.il[i];
         probe += l - l;
-        out.lambda(i) = l;
-        mask |= 1u << static_cast<unsigned>(i);
+        if (i < Work::kLo) {
+            out.lambda(i) = l;
+            mask |= 1u << static_cast<unsigned>(i);
+        } else {  // a bound: lo_k at kLo + k, hi_k at kHi + k
+            const int k = i < Work::kHi ? i - Work::kLo : 3 + i - Work::kHi;
+            bound_lambda[k] = l;
+            bound_mask |= 1u << static_cast<unsigned>(k);
+        }
         warm_rows_[j] = i;
     }
     FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
@@ -199,14 +215,22 @@ FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows
     out.active_count = static_cast<std::uint8_t>(w.q);
     out.iterations = static_cast<std::uint8_t>(it);
     out.status = QpStatus::Optimal;
+    if (box_out != nullptr) {
+        for (int k = 0; k < 3; ++k) {
+            box_out->lambda_lo(k) = bound_lambda[k];
+            box_out->lambda_hi(k) = bound_lambda[3 + k];
+        }
+        box_out->bound_mask = static_cast<std::uint8_t>(bound_mask);
+    }
     warm_count_ = w.q;
     warm_p_rows_ = rows;
+    warm_boxed_ = box_out != nullptr;
     return true;
 }
 
 template <int M>
 QpStatus DiagonalQp3<M>::solve(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start) {
-    if (solve_diagonal(p, out, warm_start)) {
+    if (solve_diagonal(p, Bounds{nullptr, nullptr}, out, nullptr, warm_start)) {
         last_path_ = QpPath::Diagonal;
         return QpStatus::Optimal;
     }
@@ -214,6 +238,65 @@ QpStatus DiagonalQp3<M>::solve(const QpProblem<3, M>& p, QpSolution<3, M>& out, 
     ++general_solves_;
     warm_count_ = 0;
     return general_.solve(p, out, warm_start);
+}
+
+template <int M>
+QpStatus DiagonalQp3<M>::solve(const QpBoxProblem3<M>& p, QpBoxSolution3<M>& out, bool warm_start) {
+    static_assert(M + 6 <= 32, "a box solve's fallback holds the rows and the 6 bounds");
+    if (solve_diagonal(p, Bounds{p.lo.data(), p.hi.data()}, out, &out, warm_start)) {
+        last_path_ = QpPath::Diagonal;
+        return QpStatus::Optimal;
+    }
+    last_path_ = QpPath::General;
+    ++general_solves_;
+    warm_count_ = 0;
+    return solve_box_general(p, out, warm_start);
+}
+
+template <int M>
+QpStatus DiagonalQp3<M>::solve_box_general(const QpBoxProblem3<M>& p, QpBoxSolution3<M>& out, bool warm_start) {
+    // The rows as they are, then a row e_k u >= lo_k for each lo_k that is not -inf and
+    // -e_k u >= -hi_k for each hi_k that is not +inf (NaN included: the solver rejects it).
+    const int rows = p.rows < 0 || p.rows > M ? -1 : p.rows;
+    QpProblem<3, kBoxRows>& g = box_rows_;
+    g.H = p.H;
+    g.f = p.f;
+    g.A.setZero();
+    g.b.setZero();
+    int r = 0;
+    for (; r < rows; ++r) {
+        g.A.row(r) = p.A.row(r);
+        g.b(r) = p.b(r);
+    }
+    for (int k = 0; k < 6; ++k) {
+        const bool lo = k < 3;
+        const int axis = lo ? k : k - 3;
+        const float bound = lo ? p.lo(axis) : p.hi(axis);
+        box_row_of_[k] = -1;
+        if (rows < 0 || bound == (lo ? -detail::kInf : detail::kInf)) continue;
+        box_row_of_[k] = r;
+        g.A(r, axis) = lo ? 1.0f : -1.0f;
+        g.b(r) = lo ? bound : -bound;
+        ++r;
+    }
+    g.rows = rows < 0 ? kBoxRows + 1 : r;  // rows out of range stay invalid input
+    const QpStatus status = general_box_.solve(g, box_out_, warm_start);
+    out.u = box_out_.u;
+    out.status = status;
+    out.iterations = box_out_.iterations;
+    out.active_count = box_out_.active_count;
+    out.lambda.setZero();
+    for (int i = 0; i < (rows > 0 ? rows : 0); ++i) out.lambda(i) = box_out_.lambda(i);
+    out.active_mask = box_out_.active_mask & ((1u << static_cast<unsigned>(rows > 0 ? rows : 0)) - 1u);  // rows <= 26
+    out.bound_mask = 0;
+    for (int k = 0; k < 6; ++k) {
+        const int i = box_row_of_[k];
+        const float l = i < 0 ? 0.0f : box_out_.lambda(i);
+        (k < 3 ? out.lambda_lo(k) : out.lambda_hi(k - 3)) = l;
+        if (i >= 0 && (box_out_.active_mask >> static_cast<unsigned>(i) & 1u) != 0u)
+            out.bound_mask = static_cast<std::uint8_t>(out.bound_mask | (1u << static_cast<unsigned>(k)));
+    }
+    return status;
 }
 
 }  // namespace fleet::planner::qp

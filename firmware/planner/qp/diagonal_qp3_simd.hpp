@@ -81,36 +81,90 @@ inline bool scale_rows4(const float* a0, const float* a1, const float* a2, const
     return _mm_movemask_ps(bad) != 0;
 }
 
-/// s = N v - c for all M rows; returns the most violated row beyond its tolerance (viol = s +
-/// tol_v + tol < 0; the first of equals), -1 when none is: the scalar scan's pick. The sign
-/// bits decide the common cases without a scan: none violated, or exactly one.
+/// The bound slots of a box solve (diagonal_qp3_work.hpp, Work::set_bounds: the same values)
+/// at the 8 floats from each pointer: lo then hi, c = lo sqrt(h) and -(hi sqrt(h)), the
+/// fourth lanes never violated. Returns true when a bound is NaN, +inf below or -inf above, or
+/// a finite one overflows in v.
+inline bool set_bounds4(const float* lo, const float* hi, const float* sqrt_h, float* n0, float* n1, float* n2,
+                        float* c, float* tol, float* il, float* zz, float* izz) {
+    const float inf = detail::kInf;
+    const __m128 sh = _mm_setr_ps(sqrt_h[0], sqrt_h[1], sqrt_h[2], 1.0f);
+    const __m128 lo4 = _mm_setr_ps(lo[0], lo[1], lo[2], -inf), hi4 = _mm_setr_ps(hi[0], hi[1], hi[2], inf);
+    const __m128 sign = _mm_set1_ps(-0.0f), vinf = _mm_set1_ps(inf),
+                 vmax = _mm_set1_ps(std::numeric_limits<float>::max());
+    const __m128 c_lo = _mm_mul_ps(lo4, sh), c_hi = _mm_xor_ps(_mm_mul_ps(hi4, sh), sign);
+    // !(c < inf): +inf or NaN; |x| <= max && !(|c| <= max): a finite bound overflowed
+    const __m128 bad = _mm_or_ps(
+        _mm_or_ps(_mm_cmpnlt_ps(c_lo, vinf), _mm_cmpnlt_ps(c_hi, vinf)),
+        _mm_or_ps(_mm_and_ps(_mm_cmple_ps(abs4(lo4), vmax), _mm_cmpnle_ps(abs4(c_lo), vmax)),
+                  _mm_and_ps(_mm_cmple_ps(abs4(hi4), vmax), _mm_cmpnle_ps(abs4(c_hi), vmax))));
+    const __m128 feas = _mm_set1_ps(detail::kFeasTol), one = _mm_set1_ps(1.0f);
+    _mm_store_ps(c, c_lo);
+    _mm_store_ps(c + 4, c_hi);
+    _mm_store_ps(tol, _mm_mul_ps(feas, abs4(c_lo)));
+    _mm_store_ps(tol + 4, _mm_mul_ps(feas, abs4(c_hi)));
+    const __m128 il4 = _mm_setr_ps(sqrt_h[0], sqrt_h[1], sqrt_h[2], 0.0f);
+    _mm_store_ps(il, il4);
+    _mm_store_ps(il + 4, il4);
+    _mm_store_ps(n0, _mm_setr_ps(1.0f, 0.0f, 0.0f, 0.0f));
+    _mm_store_ps(n0 + 4, _mm_setr_ps(-1.0f, 0.0f, 0.0f, 0.0f));
+    _mm_store_ps(n1, _mm_setr_ps(0.0f, 1.0f, 0.0f, 0.0f));
+    _mm_store_ps(n1 + 4, _mm_setr_ps(0.0f, -1.0f, 0.0f, 0.0f));
+    _mm_store_ps(n2, _mm_setr_ps(0.0f, 0.0f, 1.0f, 0.0f));
+    _mm_store_ps(n2 + 4, _mm_setr_ps(0.0f, 0.0f, -1.0f, 0.0f));
+    _mm_store_ps(zz, one);
+    _mm_store_ps(zz + 4, one);
+    _mm_store_ps(izz, one);
+    _mm_store_ps(izz + 4, one);
+    return _mm_movemask_ps(bad) != 0;
+}
+
+/// s = N v - c for all M rows (and the bound slots M .. M + 7 when `boxed`: s = v_k - c, then
+/// -v_k - c); returns the most violated slot beyond its tolerance (viol = s + tol_v + tol < 0;
+/// the first of equals), -1 when none is: the scalar scan's pick. The sign bits decide the
+/// common cases without a scan: none violated, or exactly one.
 template <int M>
 inline int slacks_pick4(const float* n0, const float* n1, const float* n2, const float* c, const float* tol,
-                        const float* v, float tol_v, float* s) {
+                        const float* v, float tol_v, float* s, bool boxed) {
+    constexpr int kRowVectors = M / 4;
     const __m128 x0 = _mm_set1_ps(v[0]), x1 = _mm_set1_ps(v[1]), x2 = _mm_set1_ps(v[2]), tv = _mm_set1_ps(tol_v);
     const __m128 zero = _mm_setzero_ps();
-    __m128 viol[static_cast<std::size_t>(M / 4)];
-    unsigned neg = 0;
-    FLEET_DIAG_QP_SSE_UNROLL for (int b = 0; b < M / 4; ++b) {
+    __m128 viol[static_cast<std::size_t>(kRowVectors + 2)];
+    std::uint64_t neg = 0;
+    FLEET_DIAG_QP_SSE_UNROLL for (int b = 0; b < kRowVectors; ++b) {
         const __m128 sb = _mm_sub_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(n0 + 4 * b), x0),
                                                            _mm_mul_ps(_mm_load_ps(n1 + 4 * b), x1)),
                                                 _mm_mul_ps(_mm_load_ps(n2 + 4 * b), x2)),
                                      _mm_load_ps(c + 4 * b));
         _mm_store_ps(s + 4 * b, sb);
         viol[b] = _mm_add_ps(_mm_add_ps(sb, tv), _mm_load_ps(tol + 4 * b));
-        neg |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(viol[b], zero))) << (4 * b);
+        neg |= static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmplt_ps(viol[b], zero))) << (4 * b);
+    }
+    int vectors = kRowVectors;
+    if (boxed) {
+        const __m128 vv = _mm_setr_ps(v[0], v[1], v[2], 0.0f);
+        const __m128 neg_vv = _mm_xor_ps(vv, _mm_set1_ps(-0.0f));  // -v exactly, as the scalar -v_k
+        const __m128 s_lo = _mm_sub_ps(vv, _mm_load_ps(c + M));
+        const __m128 s_hi = _mm_sub_ps(neg_vv, _mm_load_ps(c + M + 4));
+        _mm_store_ps(s + M, s_lo);
+        _mm_store_ps(s + M + 4, s_hi);
+        viol[kRowVectors] = _mm_add_ps(_mm_add_ps(s_lo, tv), _mm_load_ps(tol + M));
+        viol[kRowVectors + 1] = _mm_add_ps(_mm_add_ps(s_hi, tv), _mm_load_ps(tol + M + 4));
+        neg |= static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmplt_ps(viol[kRowVectors], zero))) << M;
+        neg |= static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmplt_ps(viol[kRowVectors + 1], zero))) << (M + 4);
+        vectors += 2;
     }
     if (neg == 0) return -1;
-    if ((neg & (neg - 1)) == 0) return __builtin_ctz(neg);
-    // Two or more violated: a min reduction, then the first row equal to it.
+    if ((neg & (neg - 1)) == 0) return __builtin_ctzll(neg);
+    // Two or more violated: a min reduction, then the first slot equal to it.
     __m128 best = zero;  // min(x, best) keeps best where x is NaN (never violated)
-    FLEET_DIAG_QP_SSE_UNROLL for (int b = 0; b < M / 4; ++b) best = _mm_min_ps(viol[b], best);
+    for (int b = 0; b < vectors; ++b) best = _mm_min_ps(viol[b], best);
     best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(2, 3, 0, 1)));
     best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(1, 0, 3, 2)));
-    unsigned eq = 0;
-    FLEET_DIAG_QP_SSE_UNROLL for (int b = 0; b < M / 4; ++b)
-        eq |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmpeq_ps(viol[b], best))) << (4 * b);
-    return __builtin_ctz(eq & neg);
+    std::uint64_t eq = 0;
+    for (int b = 0; b < vectors; ++b)
+        eq |= static_cast<std::uint64_t>(_mm_movemask_ps(_mm_cmpeq_ps(viol[b], best))) << (4 * b);
+    return __builtin_ctzll(eq & neg);
 }
 #undef FLEET_DIAG_QP_SSE_UNROLL
 #else

@@ -74,13 +74,19 @@ inline void cross3(const float* a, const float* b, float* c) {
 
 template <int M>
 struct DiagonalQp3<M>::Work {
-    alignas(16) float n0[kMs], n1[kMs], n2[kMs];  ///< unit normals n_i by component (0: zero or unused row)
-    alignas(16) float c[kMs];    ///< c_i (0 for an unused row)
-    alignas(16) float il[kMs];   ///< 1 / |m_i|: lambda_i = lam_i il_i
-    alignas(16) float tol[kMs];  ///< kFeasTol |c_i|; +inf while row i is active and for an unused row
-    alignas(16) float s[kMs];    ///< slacks at v
-    alignas(16) float nsq[kMs];   ///< |n_i|^2 and its inverse, for the step from no active row
-    alignas(16) float inv_nsq[kMs];  ///< (SSE: in the scaling, off the critical path)
+    /// Slots: the rows 0 .. M-1, then the bounds (a box solve only): kLo + k is v_k >= c, kHi + k
+    /// is -v_k >= c (normals +-e_k), kLo + 3 and kHi + 3 never violated (a vector's fourth lane).
+    static constexpr int kLo = static_cast<int>(kMs);
+    static constexpr int kHi = kLo + 4;
+    static constexpr std::size_t kSlots = kMs + 8;
+    alignas(16) float n0[kSlots], n1[kSlots], n2[kSlots];  ///< unit normals n_i by component (0: zero or unused row)
+    alignas(16) float c[kSlots];    ///< c_i (0 for an unused row, -inf for an absent bound)
+    alignas(16) float il[kSlots];   ///< 1 / |m_i|: lambda_i = lam_i il_i (sqrt(h_k) for a bound)
+    alignas(16) float tol[kSlots];  ///< kFeasTol |c_i|; +inf while row i is active and for an unused row
+    alignas(16) float s[kSlots];    ///< slacks at v
+    alignas(16) float nsq[kSlots];   ///< |n_i|^2 and its inverse, for the step from no active row
+    alignas(16) float inv_nsq[kSlots];  ///< (SSE: in the scaling, off the critical path)
+    bool boxed = false;  ///< the bound slots are in use
     float v0[3];
     float v[3];
     float vmax = 0.0f;  ///< largest |v_k| so far (rounding of v is a few ulps of it)
@@ -125,10 +131,10 @@ struct DiagonalQp3<M>::Work {
         FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) vmax = detail::max_f(vmax, std::fabs(v[k]));
         const float v_0 = v[0], v_1 = v[1], v_2 = v[2], tol_v = detail::kFeasTol * vmax;
 #if defined(__SSE2__)
-        if constexpr (kSseRows<M>) return slacks_pick4<M>(n0, n1, n2, c, tol, v, tol_v, s);
+        if constexpr (kSseRows<M>) return slacks_pick4<M>(n0, n1, n2, c, tol, v, tol_v, s, boxed);
 #endif
         const int n = diagonal_detail::kRowLoop ? M : loop;  // a constant trip count vectorises whole
-        float viol[kMs];
+        float viol[kSlots];
         for (int i = 0; i < n; ++i) {
             s[i] = n0[i] * v_0 + n1[i] * v_1 + n2[i] * v_2 - c[i];
             viol[i] = s[i] + tol_v + tol[i];  // < 0: violated (never for NaN)
@@ -138,7 +144,54 @@ struct DiagonalQp3<M>::Work {
         FLEET_DIAG_QP_UNROLL for (int i = 0; i < n; ++i) {
             if (viol[i] < best) best = viol[i], pick = i;
         }
+        if (boxed) {
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
+                s[kLo + k] = v[k] - c[kLo + k];
+                s[kHi + k] = -v[k] - c[kHi + k];
+            }
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
+                const float lo = s[kLo + k] + tol_v + tol[kLo + k];
+                if (lo < best) best = lo, pick = kLo + k;
+            }
+            FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
+                const float hi = s[kHi + k] + tol_v + tol[kHi + k];
+                if (hi < best) best = hi, pick = kHi + k;
+            }
+        }
         return pick;
+    }
+
+    /// The bound slots of a box solve from lo, hi (u) and sqrt(h); true when a bound is NaN, is
+    /// +inf below or -inf above (nothing satisfies it), or a finite one overflows in v.
+    bool set_bounds(const float* lo, const float* hi, const float* sqrt_h) {
+        boxed = true;
+#if defined(__SSE2__)
+        if constexpr (diagonal_detail::kSseRows<M>)
+            return diagonal_detail::set_bounds4(lo, hi, sqrt_h, n0 + kLo, n1 + kLo, n2 + kLo, c + kLo, tol + kLo,
+                                                il + kLo, nsq + kLo, inv_nsq + kLo);
+#endif
+        constexpr float kMax = std::numeric_limits<float>::max();
+        bool bad = false;
+        for (int i = kLo; i < kHi + 4; ++i) n0[i] = n1[i] = n2[i] = il[i] = 0.0f;
+        c[kLo + 3] = c[kHi + 3] = -detail::kInf;
+        tol[kLo + 3] = tol[kHi + 3] = detail::kInf;
+        for (int k = 0; k < 3; ++k) {
+            const float c_lo = lo[k] * sqrt_h[k], c_hi = -(hi[k] * sqrt_h[k]);
+            // -inf is an absent bound; +inf, NaN or a finite bound's overflow go to the general solver
+            bad = bad || !(c_lo < detail::kInf) || !(c_hi < detail::kInf) ||
+                  (std::fabs(lo[k]) <= kMax && !(std::fabs(c_lo) <= kMax)) ||
+                  (std::fabs(hi[k]) <= kMax && !(std::fabs(c_hi) <= kMax));
+            float* n[3] = {n0, n1, n2};
+            n[k][kLo + k] = 1.0f;
+            n[k][kHi + k] = -1.0f;
+            c[kLo + k] = c_lo;
+            c[kHi + k] = c_hi;
+            tol[kLo + k] = detail::kFeasTol * std::fabs(c_lo);  // +inf for an absent bound
+            tol[kHi + k] = detail::kFeasTol * std::fabs(c_hi);
+            il[kLo + k] = il[kHi + k] = sqrt_h[k];
+            nsq[kLo + k] = nsq[kHi + k] = inv_nsq[kLo + k] = inv_nsq[kHi + k] = 1.0f;
+        }
+        return bad;
     }
 
     /// Dual vectors of the active normals (and d, inv_dd when q = 2).
@@ -311,7 +364,7 @@ struct DiagonalQp3<M>::Work {
         row(i, m1);
         it = 0;
         const float nn1 = dot3(m1, m1);
-        if (!(nn1 > detail::kDepTol2)) return false;  // dependent (a zero row): left out
+        if (!(nn1 > detail::kDepTol2) || !(c[i] > -detail::kInf)) return false;  // dependent (a zero row) or a bound now absent: left out
         const float inv_nn1 = 1.0f / nn1;
         FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
         const float res = c[i] - dot3(m1, v0);
