@@ -325,7 +325,14 @@ TEST(QpDiagonalBox, TheVectorBoundSlotsAreTheScalarOnes) {
                    std::memcmp(&a.lambda_hi(k), &b.lambda_hi(k), sizeof(float)) == 0;
         }
         if (!same) {
-            if (failed < 5) report += format("\n[seed %u] u0 %.9g/%.9g bounds %#x/%#x", seed, a.u(0), b.u(0), a.bound_mask, b.bound_mask);
+            if (failed < 5)
+                report += format("\n[seed %u] cold: it %d/%d mask %#x/%#x bounds %#x/%#x u %.9g %.9g %.9g / %.9g %.9g %.9g "
+                                 "lambda_lo %.9g %.9g %.9g / %.9g %.9g %.9g hi %.9g %.9g %.9g / %.9g %.9g %.9g; warm bounds %#x/%#x u0 %.9g/%.9g",
+                                 seed, a.iterations, b.iterations, a.active_mask, b.active_mask, a.bound_mask, b.bound_mask,
+                                 a.u(0), a.u(1), a.u(2), b.u(0), b.u(1), b.u(2), a.lambda_lo(0), a.lambda_lo(1),
+                                 a.lambda_lo(2), b.lambda_lo(0), b.lambda_lo(1), b.lambda_lo(2), a.lambda_hi(0),
+                                 a.lambda_hi(1), a.lambda_hi(2), b.lambda_hi(0), b.lambda_hi(1), b.lambda_hi(2),
+                                 aw.bound_mask, bw.bound_mask, aw.u(0), bw.u(0));
             ++failed;
         }
     }

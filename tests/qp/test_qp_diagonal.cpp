@@ -428,3 +428,29 @@ TEST(QpDiagonal, TheVectorRowLoopsAreTheScalarOnes) {
     }
     CHECK_TEXT(failed == 0, (format("%d of %d differ", failed, checked) + report).c_str());
 }
+
+TEST(QpDiagonal, AfterADropTheResultIsRefinedOnItsActiveSet) {
+    // A drop is a partial step, and its rounding would stay in v. Solves that dropped a row
+    // (more iterations than active rows) are refined on their final active set: u within 4
+    // float epsilons (scaled) of the double enumeration, as a direct solve there. (Unrefined, the
+    // worst of these 500-odd solves was 9.2e-7 when this test was written; refined 2.1e-7.)
+    int dropped = 0, failed = 0;
+    double worst = 0.0;
+    std::string report;
+    const double bound = 4.0 * 1.1920929e-7;
+    for (std::uint32_t seed = 39000000u; seed < 39006000u; ++seed) {
+        std::mt19937 rng(seed);
+        const Problem p = ugv_instance(rng, 8, seed % 2 == 0);
+        DiagonalQp3<kRows> s;
+        Solution d;
+        if (s.solve(p, d, false) != QpStatus::Optimal || d.iterations <= d.active_count) continue;
+        ++dropped;
+        const ref::Solution e = ref::solve_by_enumeration(to_reference(p));
+        const double dist = scaled_distance(d, e.u);
+        worst = std::max(worst, dist);
+        if (!(dist <= bound) && failed++ < 5) report += format("\n[seed %u] %.3g from the enumeration", seed, dist);
+    }
+    const std::string label = format("%d of %d solves with a drop beyond %.3g (worst %.3g)", failed, dropped, bound, worst);
+    CHECK_TEXT(failed == 0, (label + report).c_str());
+    CHECK_TEXT(dropped >= 100, label.c_str());
+}

@@ -173,7 +173,8 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, Bounds box, QpSolu
             }
         }
         if (refines > 0 && it == it_round) break;  // the refined point holds
-        if (refines == detail::kMaxRefines || !(w.q > 0 && w.drifted())) break;
+        // refined also after drops: their partial steps' rounding stays in v otherwise
+        if (refines == detail::kMaxRefines || !(w.q > 0 && (w.drifted() || (refines == 0 && w.drops > 0)))) break;
         w.refine();
         ++refines;
     }

@@ -106,6 +106,7 @@ inline bool set_bounds4(const float* lo, const float* hi, const float* sqrt_h, f
     const __m128 il4 = _mm_setr_ps(sqrt_h[0], sqrt_h[1], sqrt_h[2], 0.0f);
     _mm_store_ps(il, il4);
     _mm_store_ps(il + 4, il4);
+    // +-e_k with +0 elsewhere (as the scalar slots: a -0 would show in v's zeros)
     _mm_store_ps(n0, _mm_setr_ps(1.0f, 0.0f, 0.0f, 0.0f));
     _mm_store_ps(n0 + 4, _mm_setr_ps(-1.0f, 0.0f, 0.0f, 0.0f));
     _mm_store_ps(n1, _mm_setr_ps(0.0f, 1.0f, 0.0f, 0.0f));

@@ -98,6 +98,7 @@ struct DiagonalQp3<M>::Work {
     int q = 0;
     int loop = 0;  ///< trip count of the row loops (kRowLoop)
     int refines = 0;  ///< refinement rounds done (a straight line hands over after its first)
+    int drops = 0;    ///< rows dropped so far (each a partial step whose rounding stays in v)
     float pd[3][3];
     float d[3];           ///< q = 2: n_1 x n_2
     float inv_dd = 0.0f;  ///< q = 2: 1 / |d|^2
@@ -258,6 +259,7 @@ struct DiagonalQp3<M>::Work {
     }
 
     void drop(int j) {
+        ++drops;
         tol[act[j]] = detail::kFeasTol * std::fabs(c[act[j]]);
         for (int k = j; k + 1 < q; ++k) {
             for (int e = 0; e < 3; ++e) an[k][e] = an[k + 1][e];
