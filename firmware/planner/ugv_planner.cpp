@@ -64,7 +64,7 @@ PlannerOutput UgvPlanner::step(const PlannerInput& in) {
     if (params_.inter_ugv) r = add_peer_rows(in, r, out);
     if (out.rejected_inputs != 0) out.flags |= kFlagInputRejected;
     problem_.rows = r;
-    out.rows = static_cast<std::uint8_t>(r);
+    out.rows = static_cast<std::uint8_t>(r + kBoxRows);  // the constraints as written, bounds included
     solve(out, s);
     return out;
 }
@@ -189,25 +189,16 @@ int UgvPlanner::build_rows(const StepInputs& s, const PlannerOutput& out) {
     if (bv.valid) {  // (20) with slack (22): grad b . u + db/dt >= -gamma b - delta
         set_row(r++, bv.grad_x, bv.grad_y, 1.0f, -params_.gamma * s.gamma_scale * bv.b - bv.db_dt);
     }
-    // Velocity and rate boxes (6d), delta >= 0 (22): their normals never change, so they are
-    // written only when the rows move (the CBF row appears or goes); the bounds every step.
+    // Velocity and rate boxes (6d) and delta >= 0 (22), as the QP's bounds: per axis the tighter
+    // of |u| <= vmax and |u - u_last| <= dv (u_last is inside the velocity box, so they meet).
     const float vmax = params_.max_speed_mps, dv = params_.max_accel_mps2 * params_.period_s;
-    if (r != box_first_row_) {
-        static constexpr float kNormals[kBoxRows][3] = {{1.0f, 0.0f, 0.0f}, {-1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f},
-                                                        {0.0f, -1.0f, 0.0f}, {1.0f, 0.0f, 0.0f}, {-1.0f, 0.0f, 0.0f},
-                                                        {0.0f, 1.0f, 0.0f}, {0.0f, -1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}};
-        for (int k = 0; k < kBoxRows; ++k) set_row(r + k, kNormals[k][0], kNormals[k][1], kNormals[k][2], 0.0f);
-        box_first_row_ = r;
+    const float last[2] = {last_vx_, last_vy_};
+    for (int k = 0; k < 2; ++k) {
+        const float lo = last[k] - dv, hi = last[k] + dv;
+        problem_.lo(k) = lo > -vmax ? lo : -vmax;
+        problem_.hi(k) = hi < vmax ? hi : vmax;
     }
-    problem_.b(r++) = -vmax;
-    problem_.b(r++) = -vmax;
-    problem_.b(r++) = -vmax;
-    problem_.b(r++) = -vmax;
-    problem_.b(r++) = last_vx_ - dv;
-    problem_.b(r++) = -(last_vx_ + dv);
-    problem_.b(r++) = last_vy_ - dv;
-    problem_.b(r++) = -(last_vy_ + dv);
-    problem_.b(r++) = 0.0f;
+    problem_.lo(2) = 0.0f;
     return r;
 }
 

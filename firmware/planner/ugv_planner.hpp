@@ -23,7 +23,9 @@
 namespace fleet::planner {
 
 constexpr int kQpVars = 3;  ///< u_x, u_y and the slack delta (DiagonalQp3 is for N = 3)
-constexpr int kQpRows = 20;  ///< CBF 1 + velocity box 4 + rate box 4 + delta 1 + peers 8 (+2 spare)
+/// General rows: CBF 1 + peers 8 (+3 spare, a multiple of 4 for the vector row loops); the
+/// velocity and rate boxes and delta >= 0 are the QP's bounds (QpBoxProblem3).
+constexpr int kQpRows = 12;
 constexpr std::uint8_t kMaxObstacles = 16;
 constexpr std::uint8_t kMaxPeerRows = 8;
 /// Peers one step considers (PlannerInput::peer_count): a fleet of at most kMaxPeers + 1 UGVs.
@@ -112,17 +114,16 @@ private:
     void solve(PlannerOutput& out, const StepInputs& s);
     void brake(PlannerOutput& out);
 
-    static constexpr int kBoxRows = 9;  ///< velocity box 4, rate box 4, delta >= 0
+    static constexpr int kBoxRows = 9;  ///< velocity box 4, rate box 4, delta >= 0: constraints as bounds
     PlannerParams params_;
     bool params_ok_;
     /// H = diag(2, 2, 2 slack_penalty): the diagonal special case, DenseQp as its fallback.
     qp::DiagonalQp3<kQpRows> qp_;
-    qp::QpProblem<kQpVars, kQpRows> problem_;
-    qp::QpSolution<kQpVars, kQpRows> solution_;
+    qp::QpBoxProblem3<kQpRows> problem_;
+    qp::QpBoxSolution3<kQpRows> solution_;
     ObstacleState obstacles_[kMaxObstacles];
     float last_vx_ = 0.0f;
     float last_vy_ = 0.0f;
-    int box_first_row_ = -1;  ///< where the box rows' normals were last written (-1: not yet)
 };
 
 }  // namespace fleet::planner

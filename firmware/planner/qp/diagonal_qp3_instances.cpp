@@ -6,6 +6,6 @@ namespace fleet::planner::qp {
 
 template class DiagonalQp3<8>;   // CBF rows, velocity box, delta >= 0
 template class DiagonalQp3<16>;  // the same with 8 inter-vehicle rows
-template class DiagonalQp3<20>;  // the planner's rows (kQpRows)
+template class DiagonalQp3<12>;  // the planner's rows (kQpRows), its boxes as bounds
 
 }  // namespace fleet::planner::qp
