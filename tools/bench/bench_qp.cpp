@@ -1,5 +1,6 @@
 // bench_qp: solve time of the UGV-shaped dense QP, the general solver (DenseQp, dense_qp.hpp)
-// and the diagonal special case the planner uses (DiagonalQp3, diagonal_qp3.hpp), in
+// and the diagonal special case the planner uses (DiagonalQp3, diagonal_qp3.hpp; BM_UgvQpBox
+// with the box rows as its bounds, QpBoxProblem3, as the planner solves it), in
 // firmware/planner/qp/,
 // N = 3 (u_x, u_y, delta), H = diag(2, 2, 200), f = (-2 u_nom, 0):
 //   M = 8:  3 obstacle CBF rows g_j'u_xy + delta >= -gamma h_j, velocity box (4 rows), delta >= 0
@@ -21,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -159,15 +161,39 @@ bool took_general_path(const DenseQp<3, M>&) { return true; }
 template <int M>
 bool took_general_path(const DiagonalQp3<M>& s) { return s.last_path() == QpPath::General; }
 
-/// state.range(0): 0 independent, 1 smooth; state.range(1): 0 cold, 1 warm.
-template <class Solver, int M>
-void run_ugv_qp(benchmark::State& state) {
-    const bool smooth = state.range(0) != 0;
+/// The same instances with the velocity box and delta >= 0 (rows 3..7 of build()) as bounds;
+/// the CBF rows (and the vehicle rows) general, in MG rows.
+template <int M, int MG>
+std::vector<QpBoxProblem3<MG>> box_instances(bool smooth) {
+    std::vector<QpBoxProblem3<MG>> out;
+    out.reserve(kInstances);
+    for (const QpProblem<3, M>& p : instances<M>(smooth)) {
+        QpBoxProblem3<MG> q;
+        q.H = p.H;
+        q.f = p.f;
+        q.A.setZero();
+        q.b.setZero();
+        int r = 0;
+        for (int i = 0; i < M; ++i) {
+            if (i >= 3 && i < 8) continue;
+            q.A.row(r) = p.A.row(i);
+            q.b(r++) = p.b(i);
+        }
+        q.rows = r;
+        q.lo << p.b(3), p.b(5), p.b(7);  // u_x >= b_3, u_y >= b_5, delta >= b_7
+        q.hi << -p.b(4), -p.b(6), std::numeric_limits<float>::infinity();
+        out.push_back(q);
+    }
+    return out;
+}
+
+/// state.range(1): 0 cold, 1 warm; `problems` independent or smooth (state.range(0)).
+template <class Solver, class Problem, class Solution>
+void run_qp(benchmark::State& state, const std::vector<Problem>& problems) {
     const bool warm = state.range(1) != 0;
-    const std::vector<QpProblem<3, M>> problems = instances<M>(smooth);
     Solver solver;
     solver.prepare(problems[0].H);
-    QpSolution<3, M> out;
+    Solution out;
     std::vector<double> samples;
     samples.reserve(static_cast<std::size_t>(state.max_iterations));
     std::uint64_t iterations = 0, optimal = 0, general = 0, solves = 0;
@@ -201,6 +227,12 @@ void run_ugv_qp(benchmark::State& state) {
     state.counters["general_path"] = static_cast<double>(general) / n;
 }
 
+/// state.range(0): 0 independent, 1 smooth; state.range(1): 0 cold, 1 warm.
+template <class Solver, int M>
+void run_ugv_qp(benchmark::State& state) {
+    run_qp<Solver, QpProblem<3, M>, QpSolution<3, M>>(state, instances<M>(state.range(0) != 0));
+}
+
 /// The general solver, DenseQp<3, M>.
 template <int M>
 void BM_UgvQp(benchmark::State& state) { run_ugv_qp<DenseQp<3, M>, M>(state); }
@@ -208,6 +240,13 @@ void BM_UgvQp(benchmark::State& state) { run_ugv_qp<DenseQp<3, M>, M>(state); }
 /// fraction of solves it handed to DenseQp).
 template <int M>
 void BM_UgvQpDiagonal(benchmark::State& state) { run_ugv_qp<DiagonalQp3<M>, M>(state); }
+/// DiagonalQp3 with the box rows as its bounds (QpBoxProblem3), as the planner solves it.
+template <int M>
+void BM_UgvQpBox(benchmark::State& state) {
+    constexpr int kGeneral = M == 8 ? 4 : 12;  // 3 CBF rows (+ 8 vehicle rows), a multiple of 4
+    run_qp<DiagonalQp3<kGeneral>, QpBoxProblem3<kGeneral>, QpBoxSolution3<kGeneral>>(
+        state, box_instances<M, kGeneral>(state.range(0) != 0));
+}
 
 }  // namespace
 
@@ -218,6 +257,8 @@ BENCHMARK(BM_UgvQp<8>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})
 BENCHMARK(BM_UgvQp<16>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
 BENCHMARK(BM_UgvQpDiagonal<8>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
 BENCHMARK(BM_UgvQpDiagonal<16>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
+BENCHMARK(BM_UgvQpBox<8>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
+BENCHMARK(BM_UgvQpBox<16>)->ArgNames({"smooth", "warm"})->Args({0, 0})->Args({0, 1})->Args({1, 1})->Args({1, 0})->UseManualTime();
 // One whole UGV planner step (barrier, rows, QP, fallback checks) along a drive from the
 // base past the default scenario's three obstacles, the trajectory integrated in the loop.
 void BM_UgvPlannerStep(benchmark::State& state) {
