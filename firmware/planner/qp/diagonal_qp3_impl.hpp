@@ -191,11 +191,11 @@ FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows
     std::uint32_t mask = 0;
     unsigned bound_mask = 0;
     float bound_lambda[6] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
-    float probe = 0.0f;
+    float probe_lambda = 0.0f;
     for (int j = 0; j < w.q; ++j) {
         const int i = w.act[j];
         const float l = w.lam[j] * w.il[i];
-        probe += l - l;
+        probe_lambda += l - l;
         if (i < Work::kLo) {
             out.lambda(i) = l;
             mask |= 1u << static_cast<unsigned>(i);
@@ -206,11 +206,13 @@ FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows
         }
         warm_rows_[j] = i;
     }
+    float u[3];
     FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
-        const float u = w.v[k] * inv_sqrt_h_[k];
-        probe += u - u;
-        out.u(k) = u;
+        u[k] = w.v[k] * inv_sqrt_h_[k];
+        out.u(k) = u[k];
     }
+    // x - x is 0 for finite x only; summed as a tree (the check is the end of every solve's chain)
+    const float probe = ((u[0] - u[0]) + (u[1] - u[1])) + ((u[2] - u[2]) + probe_lambda);
     if (!(probe == 0.0f)) return false;
     out.active_mask = mask;
     out.active_count = static_cast<std::uint8_t>(w.q);

@@ -365,9 +365,9 @@ struct DiagonalQp3<M>::Work {
         float m1[3], p1[3], dw[3];
         row(i, m1);
         it = 0;
-        const float nn1 = dot3(m1, m1);
+        const float nn1 = zz0(i);
         if (!(nn1 > detail::kDepTol2) || !(c[i] > -detail::kInf)) return false;  // dependent (a zero row) or a bound now absent: left out
-        const float inv_nn1 = 1.0f / nn1;
+        const float inv_nn1 = inv_zz0(i, nn1);  // the scaling's, where it has one: no divide here
         FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) p1[k] = m1[k] * inv_nn1;
         const float res = c[i] - dot3(m1, v0);
         FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) dw[k] = 0.0f + res * p1[k];
