@@ -2,7 +2,8 @@
 // problem written as rows: the bounds as rows e_k u >= lo_k and -e_k u >= -hi_k, checked by
 // the scaled KKT checker and the double enumeration (qp_checks.hpp) and compared with DenseQp;
 // absent bounds change nothing, the vector bound slots are the scalar ones bit for bit, warm
-// starts survive a bound that goes away, and bad bounds get the general solver's status.
+// starts survive a bound that goes away, bad bounds get the general solver's status, and no
+// box solve allocates.
 // Group QpDiagonalBox: runs with QpDiagonal in test_qp_diagonal.
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,9 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
+#include "alloc_counter.hpp"
 #include "planner/qp/dense_qp.hpp"
 #include "planner/qp/diagonal_qp3.hpp"
 #include "qp_checks.hpp"
@@ -402,4 +405,26 @@ TEST(QpDiagonalBox, BadBoundsGetTheGeneralSolversStatus) {
     CHECK(s.last_path() == QpPath::General);
     const RowForm f = as_rows(p);
     CHECK_TEXT(check_optimal(f.p, as_rows(out, f, p.rows)).empty(), check_optimal(f.p, as_rows(out, f, p.rows)).c_str());
+}
+
+TEST(QpDiagonalBox, NoAllocationAcrossBoxSolves) {
+    // The special case and its fallback (a NaN bound, lo > hi, H not diagonal), cold and warm.
+    std::vector<BoxProblem> problems;
+    for (std::uint32_t k = 0; k < 400; ++k) {
+        std::mt19937 rng(50000000u + k);
+        problems.push_back(k % 2 == 0 ? ugv_box(rng, 8, false, k % 4 == 0) : random_box(50000000u + k));
+    }
+    problems[3].lo(0) = std::nanf("");
+    problems[5].lo(1) = 1.0f, problems[5].hi(1) = 0.0f;
+    problems[9].H(0, 1) = problems[9].H(1, 0) = 0.25f;
+    DiagonalQp3<kRows> s;
+    BoxSolution out;
+    int general = 0;
+    fleet::test::AllocationWindow window;
+    for (std::size_t k = 0; k < problems.size(); ++k) {
+        s.solve(problems[k], out, (k & 1) != 0);
+        general += s.last_path() == QpPath::General ? 1 : 0;
+    }
+    LONGS_EQUAL(0, window.allocations());
+    CHECK(general >= 3);
 }
