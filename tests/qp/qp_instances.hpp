@@ -350,4 +350,50 @@ Instance<N, M> make_instance(std::uint32_t seed) {
     return inst;
 }
 
+/// A UGV-shaped instance: H = diag(2, 2, 2 kappa), 3 obstacle CBF rows g_j'u_xy + delta >=
+/// -gamma h_j, the velocity box, delta >= 0, and `vehicles` hard rows g_k'u_xy >= -gamma h_k.
+/// `near` makes rows nearly dependent: the CBF rows' and the vehicle rows' g are copies of
+/// the first CBF row's g turned by at most 1e-3 rad (scaled by 0.5 .. 2), which a large kappa
+/// makes nearly parallel in the scaled space too. Rows: CBF 0..2, box 3..6 (+u_x, -u_x, +u_y,
+/// -u_y), delta 7, vehicles from 8; M >= 8 + vehicles.
+template <int M>
+QpProblem<3, M> ugv_instance(std::mt19937& rng, int vehicles, bool near) {
+    QpProblem<3, M> p;
+    const float kappa = near ? 100.0f : static_cast<float>(std::pow(10.0, uniform(rng, 0.0, 3.0)));
+    p.H.setZero();
+    p.H(0, 0) = 2.0f;
+    p.H(1, 1) = 2.0f;
+    p.H(2, 2) = 2.0f * kappa;
+    p.f << static_cast<float>(uniform(rng, -6.0, 6.0)), static_cast<float>(uniform(rng, -6.0, 6.0)), 0.0f;
+    p.A.setZero();
+    p.b.setZero();
+    const double base = uniform(rng, 0.0, 6.283185307179586);
+    auto dir = [&](int r, double ang) {
+        const double len = uniform(rng, 0.5, 2.0);
+        p.A(r, 0) = static_cast<float>(len * std::cos(ang));
+        p.A(r, 1) = static_cast<float>(len * std::sin(ang));
+    };
+    int r = 0;
+    for (int j = 0; j < 3; ++j, ++r) {
+        dir(r, near ? base + uniform(rng, -1e-3, 1e-3) : uniform(rng, 0.0, 6.283185307179586));
+        p.A(r, 2) = 1.0f;
+        p.b(r) = static_cast<float>(-uniform(rng, -0.5, 2.0));
+    }
+    const float umax = static_cast<float>(uniform(rng, 0.5, 2.0));
+    const float box[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (int k = 0; k < 4; ++k, ++r) {
+        p.A(r, 0) = box[k][0];
+        p.A(r, 1) = box[k][1];
+        p.b(r) = -umax;
+    }
+    p.A(r, 2) = 1.0f;
+    p.b(r++) = 0.0f;
+    for (int k = 0; k < vehicles; ++k, ++r) {
+        dir(r, near ? base + uniform(rng, -1e-3, 1e-3) : uniform(rng, 0.0, 6.283185307179586));
+        p.b(r) = static_cast<float>(-uniform(rng, 0.0, 2.0));
+    }
+    p.rows = r;
+    return p;
+}
+
 }  // namespace fleet::test::qp_instances

@@ -75,8 +75,9 @@ RowForm as_rows(const BoxProblem& b) {
     return f;
 }
 
-/// The box solution in the row form's terms (its bound multipliers on the bound rows).
-RowSolution as_rows(const BoxSolution& s, const RowForm& f, int rows) {
+/// The box solution in the row form's terms (its bound multipliers on the bound rows); an
+/// absent bound reported active or with a multiplier goes to `why`.
+RowSolution as_rows(const BoxSolution& s, const RowForm& f, int rows, std::string& why) {
     RowSolution out;
     out.u = s.u;
     out.status = s.status;
@@ -89,7 +90,7 @@ RowSolution as_rows(const BoxSolution& s, const RowForm& f, int rows) {
         const bool active = (s.bound_mask >> k & 1u) != 0u;
         const float l = k < 3 ? s.lambda_lo(k) : s.lambda_hi(k - 3);
         if (f.row_of[k] < 0) {
-            if (active || l != 0.0f) out.status = QpStatus::IterationLimit;  // an absent bound reported active: check_optimal fails it
+            if (active || l != 0.0f) why += format("\n  absent bound %d reported active (multiplier %.9g)", k, l);
             continue;
         }
         out.lambda(f.row_of[k]) = l;
@@ -98,51 +99,31 @@ RowSolution as_rows(const BoxSolution& s, const RowForm& f, int rows) {
     return out;
 }
 
-/// A UGV-shaped box problem (paper eq. 21-22): H = diag(2, 2, 2 kappa), 3 obstacle CBF rows
-/// g_j'u_xy + delta >= -gamma h_j and `vehicles` hard rows as rows; the velocity box (or,
-/// with `rate`, its intersection with a rate box around a previous velocity) and delta >= 0
-/// as bounds. `near`: nearly parallel CBF and vehicle rows, as in test_qp_diagonal.
+/// A UGV-shaped box problem (paper eq. 21-22): ugv_instance's (qp_instances.hpp) CBF and
+/// vehicle rows as rows, its velocity box and delta >= 0 as bounds; with `rate`, the box
+/// meets a rate box |u_k - last_k| <= dv that keeps 0 inside (the vehicle rows hold at
+/// u_xy = 0).
 BoxProblem ugv_box(std::mt19937& rng, int vehicles, bool near, bool rate) {
+    const QpProblem<3, kRows> rows = ugv_instance<kRows>(rng, vehicles, near);
     BoxProblem p;
-    const float kappa = near ? 100.0f : static_cast<float>(std::pow(10.0, uniform(rng, 0.0, 3.0)));
-    p.H.setZero();
-    p.H(0, 0) = 2.0f;
-    p.H(1, 1) = 2.0f;
-    p.H(2, 2) = 2.0f * kappa;
-    p.f << static_cast<float>(uniform(rng, -6.0, 6.0)), static_cast<float>(uniform(rng, -6.0, 6.0)), 0.0f;
+    p.H = rows.H;
+    p.f = rows.f;
     p.A.setZero();
     p.b.setZero();
-    const double base = uniform(rng, 0.0, 6.283185307179586);
-    auto dir = [&](int r) {
-        const double ang = near ? base + uniform(rng, -1e-3, 1e-3) : uniform(rng, 0.0, 6.283185307179586);
-        const double len = uniform(rng, 0.5, 2.0);
-        p.A(r, 0) = static_cast<float>(len * std::cos(ang));
-        p.A(r, 1) = static_cast<float>(len * std::sin(ang));
-    };
     int r = 0;
-    for (int j = 0; j < 3; ++j, ++r) {
-        dir(r);
-        p.A(r, 2) = 1.0f;
-        p.b(r) = static_cast<float>(-uniform(rng, -0.5, 2.0));
-    }
-    for (int k = 0; k < vehicles; ++k, ++r) {
-        dir(r);
-        p.b(r) = static_cast<float>(-uniform(rng, 0.0, 2.0));
+    for (int i = 0; i < rows.rows; ++i) {
+        if (i >= 3 && i < 8) continue;  // box rows 3..6, delta 7
+        p.A.row(r) = rows.A.row(i);
+        p.b(r++) = rows.b(i);
     }
     p.rows = r;
-    const float umax = static_cast<float>(uniform(rng, 0.5, 2.0));
-    for (int k = 0; k < 2; ++k) {
-        p.lo(k) = -umax;
-        p.hi(k) = umax;
-        if (rate) {  // |u_k - last_k| <= dv
-            // 0 stays inside (the vehicle rows hold at u_xy = 0): |last| <= dv
-            const float dv = static_cast<float>(uniform(rng, 0.05, 1.0)), last = static_cast<float>(uniform(rng, -dv, dv));
-            p.lo(k) = std::max(p.lo(k), last - dv);
-            p.hi(k) = std::min(p.hi(k), last + dv);
-        }
+    p.lo << rows.b(3), rows.b(5), rows.b(7);  // +u_x >= b_3, +u_y >= b_5, delta >= b_7
+    p.hi << -rows.b(4), -rows.b(6), kInf;
+    for (int k = 0; rate && k < 2; ++k) {
+        const float dv = static_cast<float>(uniform(rng, 0.05, 1.0)), last = static_cast<float>(uniform(rng, -dv, dv));
+        p.lo(k) = std::max(p.lo(k), last - dv);
+        p.hi(k) = std::min(p.hi(k), last + dv);
     }
-    p.lo(2) = 0.0f;
-    p.hi(2) = kInf;
     return p;
 }
 
@@ -209,7 +190,7 @@ void check_box(const BoxProblem& p, DiagonalQp3<kRows>& warm_solver, std::uint32
         const bool degenerate = e.status != ref::Status::Optimal;
         const double tol = degenerate ? 2.0 * kUTol : 2.0 * u_tolerance(cond_of(rp), e.basis_cond);
         for (const BoxSolution* s : {&d, &w}) {
-            const RowSolution r = as_rows(*s, f, p.rows);
+            const RowSolution r = as_rows(*s, f, p.rows, why);
             if (degenerate) {
                 why += check_contract(f.p, r);
                 const std::vector<double> u = u_of(r), l = lambda_of(r, rp.m);
@@ -404,7 +385,10 @@ TEST(QpDiagonalBox, BadBoundsGetTheGeneralSolversStatus) {
     CHECK(s.solve(p, out) == QpStatus::Optimal);
     CHECK(s.last_path() == QpPath::General);
     const RowForm f = as_rows(p);
-    CHECK_TEXT(check_optimal(f.p, as_rows(out, f, p.rows)).empty(), check_optimal(f.p, as_rows(out, f, p.rows)).c_str());
+    std::string why;
+    const RowSolution rows_out = as_rows(out, f, p.rows, why);
+    why += check_optimal(f.p, rows_out);
+    CHECK_TEXT(why.empty(), why.c_str());
 }
 
 TEST(QpDiagonalBox, NoAllocationAcrossBoxSolves) {

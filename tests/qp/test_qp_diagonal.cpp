@@ -38,50 +38,6 @@ double agreement_tolerance(const ref::Problem& rp, const ref::Solution& e) {
     return 2.0 * u_tolerance(cond_of(rp), e.basis_cond);
 }
 
-/// A UGV-shaped instance: H = diag(2, 2, 2 kappa), 3 obstacle CBF rows g_j'u_xy + delta >=
-/// -gamma h_j, the velocity box, delta >= 0, and `vehicles` hard rows g_k'u_xy >= -gamma h_k.
-/// `near` makes rows nearly dependent: the CBF rows' and the vehicle rows' g are copies of
-/// the first CBF row's g turned by at most 1e-3 rad (scaled by 0.5 .. 2), which a large kappa
-/// makes nearly parallel in the scaled space too.
-Problem ugv_instance(std::mt19937& rng, int vehicles, bool near) {
-    Problem p;
-    const float kappa = near ? 100.0f : static_cast<float>(std::pow(10.0, uniform(rng, 0.0, 3.0)));
-    p.H.setZero();
-    p.H(0, 0) = 2.0f;
-    p.H(1, 1) = 2.0f;
-    p.H(2, 2) = 2.0f * kappa;
-    p.f << static_cast<float>(uniform(rng, -6.0, 6.0)), static_cast<float>(uniform(rng, -6.0, 6.0)), 0.0f;
-    p.A.setZero();
-    p.b.setZero();
-    const double base = uniform(rng, 0.0, 6.283185307179586);
-    auto dir = [&](int r, double ang) {
-        const double len = uniform(rng, 0.5, 2.0);
-        p.A(r, 0) = static_cast<float>(len * std::cos(ang));
-        p.A(r, 1) = static_cast<float>(len * std::sin(ang));
-    };
-    int r = 0;
-    for (int j = 0; j < 3; ++j, ++r) {
-        dir(r, near ? base + uniform(rng, -1e-3, 1e-3) : uniform(rng, 0.0, 6.283185307179586));
-        p.A(r, 2) = 1.0f;
-        p.b(r) = static_cast<float>(-uniform(rng, -0.5, 2.0));
-    }
-    const float umax = static_cast<float>(uniform(rng, 0.5, 2.0));
-    const float box[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-    for (int k = 0; k < 4; ++k, ++r) {
-        p.A(r, 0) = box[k][0];
-        p.A(r, 1) = box[k][1];
-        p.b(r) = -umax;
-    }
-    p.A(r, 2) = 1.0f;
-    p.b(r++) = 0.0f;
-    for (int k = 0; k < vehicles; ++k, ++r) {
-        dir(r, near ? base + uniform(rng, -1e-3, 1e-3) : uniform(rng, 0.0, 6.283185307179586));
-        p.b(r) = static_cast<float>(-uniform(rng, 0.0, 2.0));
-    }
-    p.rows = r;
-    return p;
-}
-
 struct Tally {
     int checked = 0, failed = 0, diagonal_path = 0;
     double worst = 0.0;
@@ -122,7 +78,7 @@ void run_ugv(std::uint32_t first_seed, int count, int vehicles, bool near, const
     for (int k = 0; k < count; ++k) {
         const std::uint32_t seed = first_seed + static_cast<std::uint32_t>(k);
         std::mt19937 rng(seed);
-        const Problem p = ugv_instance(rng, vehicles, near);
+        const Problem p = ugv_instance<kRows>(rng, vehicles, near);
         compare(p, warm_solver, seed, t);
     }
     const std::string label = format("%s: %d of %d failed, %d solved by the special case, worst distance to DenseQp %.3g",
@@ -145,7 +101,7 @@ TEST(QpDiagonal, TheBatteryRunsOnTheSpecialCase) {
     fleet::test::TestedQp<3, kRows> tested;
     Solution out;
     for (int k = 0; k < 20; ++k) {
-        const Problem p = ugv_instance(rng, 8, false);
+        const Problem p = ugv_instance<kRows>(rng, 8, false);
         CHECK(tested.solve(p, out) == QpStatus::Optimal);
         CHECK_TRUE(tested.last_solved_diagonally());
     }
@@ -162,7 +118,7 @@ TEST(QpDiagonal, EqualsTheGeneralSolverOnNearlyDependentRows) {
 
 TEST(QpDiagonal, NonDiagonalHGoesToTheGeneralSolver) {
     std::mt19937 rng(35000000u);
-    Problem p = ugv_instance(rng, 8, false);
+    Problem p = ugv_instance<kRows>(rng, 8, false);
     p.H(0, 1) = p.H(1, 0) = 0.5f;
     DiagonalQp3<kRows> s;
     fleet::planner::qp::DenseQp<3, kRows> general;
@@ -181,7 +137,7 @@ TEST(QpDiagonal, NonDiagonalHGoesToTheGeneralSolver) {
 
 TEST(QpDiagonal, InfeasibleAndInvalidInputKeepTheGeneralStatus) {
     std::mt19937 rng(36000000u);
-    const Problem base = ugv_instance(rng, 0, false);
+    const Problem base = ugv_instance<kRows>(rng, 0, false);
     DiagonalQp3<kRows> s;
     Solution d;
     // contradicting hard rows: u_x + u_y >= 1 and -u_x - u_y >= 0
@@ -224,7 +180,7 @@ TEST(QpDiagonal, RowsWrittenAtAnyScaleGiveTheSameOptimum) {
     int failed = 0;
     std::string report;
     for (int k = 0; k < 400; ++k) {
-        const Problem base = ugv_instance(rng, 8, false);
+        const Problem base = ugv_instance<kRows>(rng, 8, false);
         for (const float scale : {3e-20f, 1e-19f, 1e-12f, 1e12f, 1e17f}) {
             Problem p = base;
             const int row = k % p.rows;
@@ -294,14 +250,14 @@ TEST(QpDiagonal, TheStraightLinePathIsTheActiveSetLoopShortened) {
     for (int k = 0; k < 3000; ++k) {
         {
             std::mt19937 rng(33000000u + static_cast<std::uint32_t>(k));
-            compare_paths(ugv_instance(rng, 0, false), 33000000u + k, ugv);
+            compare_paths(ugv_instance<kRows>(rng, 0, false), 33000000u + k, ugv);
         }
         {
             std::mt19937 rng(36000000u + static_cast<std::uint32_t>(k));
-            compare_paths(ugv_instance(rng, 8, false), 36000000u + k, vehicles);
+            compare_paths(ugv_instance<kRows>(rng, 8, false), 36000000u + k, vehicles);
         }
         std::mt19937 rng(34000000u + static_cast<std::uint32_t>(k));
-        compare_paths(ugv_instance(rng, 8, true), 34000000u + k, near);
+        compare_paths(ugv_instance<kRows>(rng, 8, true), 34000000u + k, near);
     }
     for (std::uint32_t seed = 35000000u; seed < 35004000u; ++seed) {
         auto inst = make_instance<3, kRows>(seed);
@@ -328,7 +284,7 @@ TEST(QpDiagonal, TheWarmStraightLineIsTheWarmLoopShortened) {
     std::string report;
     for (std::uint32_t seed = 37000000u; seed < 37000200u; ++seed) {
         std::mt19937 rng(seed);
-        Problem p = ugv_instance(rng, seed % 2 == 0 ? 0 : 8, false);
+        Problem p = ugv_instance<kRows>(rng, seed % 2 == 0 ? 0 : 8, false);
         DiagonalQp3<kRows> with_path, loop_only;
         loop_only.set_straight_line(false);
         for (int k = 0; k < 40; ++k, ++steps) {
@@ -396,9 +352,9 @@ TEST(QpDiagonal, TheVectorRowLoopsAreTheScalarOnes) {
         std::mt19937 rng(seed);
         Problem p;
         switch (seed % 4) {
-            case 0: p = ugv_instance(rng, 0, false); break;
-            case 1: p = ugv_instance(rng, 8, false); break;
-            case 2: p = ugv_instance(rng, 8, true); break;
+            case 0: p = ugv_instance<kRows>(rng, 0, false); break;
+            case 1: p = ugv_instance<kRows>(rng, 8, false); break;
+            case 2: p = ugv_instance<kRows>(rng, 8, true); break;
             default: {
                 p = make_instance<3, kRows>(seed).p;
                 for (int r = 0; r < 3; ++r)
@@ -440,7 +396,7 @@ TEST(QpDiagonal, AfterADropTheResultIsRefinedOnItsActiveSet) {
     const double bound = 4.0 * 1.1920929e-7;
     for (std::uint32_t seed = 39000000u; seed < 39006000u; ++seed) {
         std::mt19937 rng(seed);
-        const Problem p = ugv_instance(rng, 8, seed % 2 == 0);
+        const Problem p = ugv_instance<kRows>(rng, 8, seed % 2 == 0);
         DiagonalQp3<kRows> s;
         Solution d;
         if (s.solve(p, d, false) != QpStatus::Optimal || d.iterations <= d.active_count) continue;

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -93,21 +94,29 @@ private:
     /// The box fallback's rows: the general rows and one per finite bound.
     static constexpr int kBoxRows = M + 6 <= 32 ? M + 6 : 32;
     struct Work;  // one solve's scaled rows and active set (diagonal_qp3_work.hpp)
-    /// A box solve's lo and hi (3 each, in u); null for a solve without bounds.
-    struct Bounds {
-        const float* lo;
-        const float* hi;
-    };
+    /// Whether a solve of this problem type has bounds.
+    template <class Problem>
+    static constexpr bool kBoxed = std::is_same_v<Problem, QpBoxProblem3<M>>;
 
     /// Takes H when it is bit-for-bit new: diagonal with finite positive entries, or not.
     void set_h(const Eigen::Matrix<float, 3, 3>& H);
-    /// The special case; false when it does not apply or cannot certify an optimum.
-    /// `box_out` is out itself in a box solve (its bound fields written too), null otherwise.
-    bool solve_diagonal(const QpProblem<3, M>& p, Bounds box, QpSolution<3, M>& out, QpBoxSolution3<M>* box_out,
-                        bool warm_start);
-    /// Writes out (and box_out's bound fields) from the work's active set and keeps it for a
-    /// warm start; false when the result is not finite.
-    bool report(const Work& w, int it, int rows, QpSolution<3, M>& out, QpBoxSolution3<M>* box_out);
+    /// The special case (Problem: QpProblem<3, M> with QpSolution<3, M>, or QpBoxProblem3<M>
+    /// with QpBoxSolution3<M>); false when it does not apply or cannot certify an optimum.
+    template <class Problem, class Solution>
+    bool solve_diagonal(const Problem& p, Solution& out, bool warm_start);
+    /// Writes out (a box solution's bound fields too) from the work's active set and keeps it
+    /// for a warm start; false when the result is not finite.
+    template <class Solution>
+    bool report(const Work& w, int it, int rows, Solution& out);
+    /// Records which path the solve took (and counts a fallback); true for the special case.
+    bool took_diagonal(bool diagonal) {
+        last_path_ = diagonal ? QpPath::Diagonal : QpPath::General;
+        if (!diagonal) {
+            ++general_solves_;
+            warm_count_ = 0;
+        }
+        return diagonal;
+    }
     /// The box solve's fallback: DenseQp<3, M + 6> with the finite (or NaN) bounds as rows.
     QpStatus solve_box_general(const QpBoxProblem3<M>& p, QpBoxSolution3<M>& out, bool warm_start);
 
@@ -115,7 +124,6 @@ private:
     DenseQp<3, kBoxRows> general_box_;
     QpProblem<3, kBoxRows> box_rows_;  ///< the fallback's problem (built there only)
     QpSolution<3, kBoxRows> box_out_;
-    int box_row_of_[6] = {};           ///< its row of bound k (lo 0..2, hi 3..5), -1: none
     bool h_cached_ = false;
     bool h_diagonal_ = false;
     float h_cache_[9] = {};  ///< the H (bit for bit) the flags below belong to

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "diagonal_qp3.hpp"
 #include "diagonal_qp3_work.hpp"
@@ -37,8 +38,9 @@ void DiagonalQp3<M>::set_h(const Eigen::Matrix<float, 3, 3>& H) {
 }
 
 template <int M>
-bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, Bounds box, QpSolution<3, M>& out,
-                                     QpBoxSolution3<M>* box_out, bool warm_start) {
+template <class Problem, class Solution>
+bool DiagonalQp3<M>::solve_diagonal(const Problem& p, Solution& out, bool warm_start) {
+    constexpr bool boxed = kBoxed<Problem>;
     using namespace diagonal_detail;
     const int rows = p.rows;
     if (rows < 0 || rows > M) return false;
@@ -80,8 +82,8 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, Bounds box, QpSolu
         w.tol[i] = masked(detail::kFeasTol * std::fabs(ci), keep) + masked(detail::kInf, ~keep);
     }
     if (bad != 0) return false;
-    const bool boxed = box.lo != nullptr;
-    if (boxed && w.set_bounds(box.lo, box.hi, sqrt_h_)) return false;
+    if constexpr (boxed)
+        if (w.set_bounds(p.lo.data(), p.hi.data(), sqrt_h_)) return false;
     float probe = 0.0f;
     FLEET_DIAG_QP_UNROLL for (int k = 0; k < 3; ++k) {
         w.v0[k] = -(p.f(k) * inv_sqrt_h_[k]);  // -f / sqrt(h)
@@ -92,10 +94,10 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, Bounds box, QpSolu
     if (!(probe == 0.0f)) return false;
 
     int it = 0;
-    const int it_max = boxed ? DenseQp<3, kBoxRows>::kMaxIterations : kMaxIterations;
+    constexpr int it_max = boxed ? DenseQp<3, kBoxRows>::kMaxIterations : kMaxIterations;
     const bool warm = warm_start && warm_p_rows_ == rows && warm_count_ > 0 && warm_boxed_ == boxed;
     if (!warm && straight_line_ && w.straight_line(it)) {
-        if (!report(w, it, rows, out, box_out)) return false;
+        if (!report(w, it, rows, out)) return false;
         ++straight_line_solves_;
         return true;
     }
@@ -104,7 +106,7 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, Bounds box, QpSolu
     // (the UGV's common case) in straight-line code.
     if (warm && warm_count_ == 1 && straight_line_) {
         if (w.warm_line(warm_rows_[0], it)) {
-            if (!report(w, it, rows, out, box_out)) return false;
+            if (!report(w, it, rows, out)) return false;
             ++straight_line_solves_;
             return true;
         }
@@ -179,12 +181,13 @@ bool DiagonalQp3<M>::solve_diagonal(const QpProblem<3, M>& p, Bounds box, QpSolu
         ++refines;
     }
 
-    return report(w, it, rows, out, box_out);
+    return report(w, it, rows, out);
 }
 
 template <int M>
-FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows, QpSolution<3, M>& out,
-                                                 QpBoxSolution3<M>* box_out) {
+template <class Solution>
+FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows, Solution& out) {
+    constexpr bool boxed = std::is_same_v<Solution, QpBoxSolution3<M>>;
     // Written as it is computed; a non-finite result (float overflow on extreme finite data)
     // then goes to the general solver, which writes every field of out again and says so.
     out.lambda.setZero();
@@ -196,7 +199,7 @@ FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows
         const int i = w.act[j];
         const float l = w.lam[j] * w.il[i];
         probe_lambda += l - l;
-        if (i < Work::kLo) {
+        if (!boxed || i < Work::kLo) {
             out.lambda(i) = l;
             mask |= 1u << static_cast<unsigned>(i);
         } else {  // a bound: lo_k at kLo + k, hi_k at kHi + k
@@ -218,41 +221,29 @@ FLEET_DIAG_QP_INLINE bool DiagonalQp3<M>::report(const Work& w, int it, int rows
     out.active_count = static_cast<std::uint8_t>(w.q);
     out.iterations = static_cast<std::uint8_t>(it);
     out.status = QpStatus::Optimal;
-    if (box_out != nullptr) {
+    if constexpr (boxed) {
         for (int k = 0; k < 3; ++k) {
-            box_out->lambda_lo(k) = bound_lambda[k];
-            box_out->lambda_hi(k) = bound_lambda[3 + k];
+            out.lambda_lo(k) = bound_lambda[k];
+            out.lambda_hi(k) = bound_lambda[3 + k];
         }
-        box_out->bound_mask = static_cast<std::uint8_t>(bound_mask);
+        out.bound_mask = static_cast<std::uint8_t>(bound_mask);
     }
     warm_count_ = w.q;
     warm_p_rows_ = rows;
-    warm_boxed_ = box_out != nullptr;
+    warm_boxed_ = boxed;
     return true;
 }
 
 template <int M>
 QpStatus DiagonalQp3<M>::solve(const QpProblem<3, M>& p, QpSolution<3, M>& out, bool warm_start) {
-    if (solve_diagonal(p, Bounds{nullptr, nullptr}, out, nullptr, warm_start)) {
-        last_path_ = QpPath::Diagonal;
-        return QpStatus::Optimal;
-    }
-    last_path_ = QpPath::General;
-    ++general_solves_;
-    warm_count_ = 0;
+    if (took_diagonal(solve_diagonal(p, out, warm_start))) return QpStatus::Optimal;
     return general_.solve(p, out, warm_start);
 }
 
 template <int M>
 QpStatus DiagonalQp3<M>::solve(const QpBoxProblem3<M>& p, QpBoxSolution3<M>& out, bool warm_start) {
     static_assert(M + 6 <= 32, "a box solve's fallback holds the rows and the 6 bounds");
-    if (solve_diagonal(p, Bounds{p.lo.data(), p.hi.data()}, out, &out, warm_start)) {
-        last_path_ = QpPath::Diagonal;
-        return QpStatus::Optimal;
-    }
-    last_path_ = QpPath::General;
-    ++general_solves_;
-    warm_count_ = 0;
+    if (took_diagonal(solve_diagonal(p, out, warm_start))) return QpStatus::Optimal;
     return solve_box_general(p, out, warm_start);
 }
 
@@ -271,13 +262,14 @@ QpStatus DiagonalQp3<M>::solve_box_general(const QpBoxProblem3<M>& p, QpBoxSolut
         g.A.row(r) = p.A.row(r);
         g.b(r) = p.b(r);
     }
+    int box_row_of[6];  // the row of bound k (lo 0..2, hi 3..5), -1: none
     for (int k = 0; k < 6; ++k) {
         const bool lo = k < 3;
         const int axis = lo ? k : k - 3;
         const float bound = lo ? p.lo(axis) : p.hi(axis);
-        box_row_of_[k] = -1;
+        box_row_of[k] = -1;
         if (rows < 0 || bound == (lo ? -detail::kInf : detail::kInf)) continue;
-        box_row_of_[k] = r;
+        box_row_of[k] = r;
         g.A(r, axis) = lo ? 1.0f : -1.0f;
         g.b(r) = lo ? bound : -bound;
         ++r;
@@ -293,7 +285,7 @@ QpStatus DiagonalQp3<M>::solve_box_general(const QpBoxProblem3<M>& p, QpBoxSolut
     out.active_mask = box_out_.active_mask & ((1u << static_cast<unsigned>(rows > 0 ? rows : 0)) - 1u);  // rows <= 26
     out.bound_mask = 0;
     for (int k = 0; k < 6; ++k) {
-        const int i = box_row_of_[k];
+        const int i = box_row_of[k];
         const float l = i < 0 ? 0.0f : box_out_.lambda(i);
         (k < 3 ? out.lambda_lo(k) : out.lambda_hi(k - 3)) = l;
         if (i >= 0 && (box_out_.active_mask >> static_cast<unsigned>(i) & 1u) != 0u)
